@@ -1,0 +1,312 @@
+"""Time integration of the liquid under prescribed tank motion: the run loop, sampling,
+smoothing, breakdown detection and progress.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.interpolate import CubicSpline
+
+from .liquid.model import Discretisation, Kinematics, PotentialFlowLiquid, acceleration_in_tank
+from .motion import Motion, Still
+from .result import Result
+from .tank import InputError, Liquid, Tank, check_positive, check_range
+
+METHODS = ("rk4", "RK45", "DOP853", "Radau", "BDF", "LSODA")
+
+
+@dataclass(frozen=True)
+class Initial:
+    """Initial condition of the liquid.
+
+    Attributes:
+        surface: "flat" (xi = fill in the tank frame), "level" (horizontal in the world for
+            the tank's initial tilt) or "mode1" (fill + surface_amplitude times the first
+            sloshing mode, +amplitude at the left wall). "mode" with ``mode = n`` gives mode n.
+        surface_amplitude: m, for "mode1" / "mode".
+        mode: mode number for surface = "mode".
+        velocity: "with-tank" (no motion relative to the tank at t = 0, the paper's "zero local
+            velocities") or "rest" (liquid at absolute rest while the tank already moves).
+    """
+
+    surface: str = "flat"
+    surface_amplitude: float = 0.0
+    mode: int = 1
+    velocity: str = "with-tank"
+
+    def __post_init__(self) -> None:
+        if self.surface not in ("flat", "level", "mode1", "mode"):
+            raise InputError(f"initial.surface must be one of 'flat', 'level', 'mode1', "
+                             f"got {self.surface!r}")
+        if self.velocity not in ("with-tank", "rest"):
+            raise InputError(f"initial.velocity must be 'with-tank' or 'rest', "
+                             f"got {self.velocity!r}")
+        a = float(self.surface_amplitude)
+        if not math.isfinite(a):
+            raise InputError(f"initial.surface_amplitude must be a finite number (m), got {a}")
+        object.__setattr__(self, "surface_amplitude", a)
+        if not isinstance(self.mode, int) or self.mode < 1:
+            raise InputError(f"initial.mode must be an integer >= 1, got {self.mode!r}")
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """Numerical settings of a run.
+
+    Attributes:
+        duration: simulated time, s (> 0).
+        dt: time step, s, for method "rk4"; None gives T_1 / 100 (T_1 the first sloshing
+            period). For the adaptive methods, the interval between smoothing passes.
+        method: "rk4" (classical fixed-step Runge-Kutta) or a scipy ``solve_ivp`` method:
+            "RK45", "DOP853" (explicit), "Radau", "BDF", "LSODA" (implicit / stiff).
+        tolerance: relative tolerance of the adaptive methods (absolute: tolerance times the
+            fill depth).
+        elements: free-surface elements N.
+        gravity: g, m/s^2, along the world's -z axis.
+        smoothing_every: apply the paper's smoothing every this many steps (0: never).
+        max_slope: stop when |dxi/dx| exceeds this (an Eulerian surface cannot overturn).
+    """
+
+    duration: float = 10.0
+    dt: float | None = None
+    method: str = "rk4"
+    tolerance: float = 1e-6
+    elements: int = 40
+    gravity: float = 9.81
+    smoothing_every: int = 10
+    max_slope: float = 5.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "duration", check_positive("simulation.duration", self.duration))
+        if self.dt is not None:
+            object.__setattr__(self, "dt", check_positive("simulation.dt", self.dt))
+        if self.method not in METHODS:
+            raise InputError(f"simulation.method must be one of {', '.join(METHODS)}, "
+                             f"got {self.method!r}")
+        object.__setattr__(self, "tolerance",
+                           check_range("simulation.tolerance", self.tolerance, 0.0, 0.1,
+                                       lo_open=True))
+        object.__setattr__(self, "gravity", check_positive("simulation.gravity", self.gravity))
+        Discretisation(elements=self.elements)  # validates
+        if not isinstance(self.smoothing_every, int) or self.smoothing_every < 0:
+            raise InputError(f"simulation.smoothing_every must be an integer >= 0 (0: off), "
+                             f"got {self.smoothing_every!r}")
+        object.__setattr__(self, "max_slope",
+                           check_positive("simulation.max_slope", self.max_slope))
+
+    def time_step(self, tank: Tank) -> float:
+        """dt, or T_1 / 100 by default, s."""
+        if self.dt is not None:
+            return self.dt
+        return 2.0 * math.pi / tank.natural_frequency(1, self.gravity) / 100.0
+
+
+@dataclass(frozen=True)
+class Output:
+    """What a run records.
+
+    Attributes:
+        probes: x positions of wave probes, m from the tank's left wall, in [0, width].
+        sample_interval: s between recorded samples; None: about 0.02 s (a whole number of
+            time steps).
+        plots: write PNG plots when saving from the CLI.
+    """
+
+    probes: tuple[float, ...] = ()
+    sample_interval: float | None = None
+    plots: bool = True
+
+    def __post_init__(self) -> None:
+        try:
+            probes = tuple(float(p) for p in self.probes)
+        except (TypeError, ValueError):
+            raise InputError(f"output.probes must be a list of numbers (m from the left wall), "
+                             f"got {self.probes!r}") from None
+        object.__setattr__(self, "probes", probes)
+        if self.sample_interval is not None:
+            object.__setattr__(self, "sample_interval",
+                               check_positive("output.sample_interval", self.sample_interval))
+
+
+class Breakdown(RuntimeError):
+    """The run cannot go on: the message says when and why."""
+
+
+@dataclass
+class _Recorder:
+    model: PotentialFlowLiquid
+    motion: Motion
+    probe_x: np.ndarray
+    interp: np.ndarray
+    t: list = field(default_factory=list)
+    rows: dict = field(default_factory=dict)
+
+    def record(self, t: float, y: np.ndarray) -> None:
+        pose, vel, acc = self.motion.kinematics(t)
+        kin = Kinematics.from_pose(pose, vel)
+        ev = self.model.evaluate(y, kin, wrench=True)
+        a = acceleration_in_tank(pose, acc)
+        w = ev.w0 + ev.h @ a
+        xi, _ = self.model.split(y)
+        values = {
+            "surface_elevation": xi.copy(),
+            "probe_elevation": self.interp @ xi,
+            "wrench": np.array([w[0], 0.0, w[1], 0.0, w[2], 0.0]),
+            "energy": np.array([0.0, 0.0, ev.kinetic, ev.potential]),
+            "volume": ev.volume,
+            "tank_pose": np.asarray(pose, float).copy(),
+        }
+        self.t.append(t)
+        for k, v in values.items():
+            self.rows.setdefault(k, []).append(v)
+
+
+def _progress(total: float, enabled: bool):
+    if not enabled:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm is a dependency
+        return None
+    return tqdm(total=total, unit="s", unit_scale=False, delay=2.0, leave=False,
+                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}<{remaining}]")
+
+
+def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
+                   initial: Initial | None = None, simulation: Simulation | None = None,
+                   output: Output | None = None, progress: bool = True,
+                   callback: Callable[[float, np.ndarray], None] | None = None) -> Result:
+    """Simulate the liquid in a tank whose motion is prescribed.
+
+    Args:
+        tank, liquid: parameters.
+        motion: prescribed tank motion (default: at rest at the world origin).
+        initial, simulation, output: settings (defaults as in their dataclasses).
+        progress: show a progress bar on runs that take more than two seconds.
+        callback: called as ``callback(t, y)`` after every step (for monitoring).
+
+    Returns:
+        The :class:`~sloshpin.result.Result`; on breakdown it holds what was computed up to
+        then, with ``status == "breakdown"`` and the reason in ``message``.
+    """
+    motion = motion or Still()
+    initial = initial or Initial()
+    sim = simulation or Simulation()
+    output = output or Output()
+    for p in output.probes:
+        check_range("output.probes", p, 0.0, tank.width)
+    if sim.duration > motion.end_time + 1e-12:
+        raise InputError(f"simulation.duration = {sim.duration} s runs past the end of the "
+                         f"motion table at t = {motion.end_time} s")
+
+    model = PotentialFlowLiquid(tank, liquid, sim.gravity, Discretisation(elements=sim.elements))
+    pose0, vel0, _ = motion.kinematics(0.0)
+    kind = "mode" if initial.surface in ("mode1", "mode") else initial.surface
+    mode = 1 if initial.surface == "mode1" else initial.mode
+    xi0 = model.initial_surface(kind, initial.surface_amplitude, mode, theta=float(pose0[2]))
+    y = model.initial_state(xi0, Kinematics.from_pose(pose0, vel0), initial.velocity)
+
+    dt = sim.time_step(tank)
+    n_steps = max(1, int(math.ceil(sim.duration / dt - 1e-9)))
+    dt = sim.duration / n_steps
+    if output.sample_interval is None:
+        every = max(1, int(round(0.02 / dt)))
+    else:
+        every = max(1, int(round(output.sample_interval / dt)))
+    probe_x = np.asarray(output.probes, float)
+    interp = (CubicSpline(model.x, np.eye(model.x.size), axis=0)(probe_x - 0.5 * tank.width)
+              if probe_x.size else np.zeros((0, model.x.size)))
+    rec = _Recorder(model, motion, probe_x, interp)
+
+    def rhs(t, yy):
+        pose, vel, _ = motion.kinematics(t)
+        return model.evaluate(yy, Kinematics.from_pose(pose, vel)).rates
+
+    status, message = "completed", ""
+    wall0 = time.perf_counter()
+    bar = _progress(sim.duration, progress)
+    t = 0.0
+    try:
+        rec.record(0.0, y)
+        for step in range(1, n_steps + 1):
+            t_prev = (step - 1) * dt
+            if sim.method == "rk4":
+                k1 = rhs(t_prev, y)
+                k2 = rhs(t_prev + 0.5 * dt, y + 0.5 * dt * k1)
+                k3 = rhs(t_prev + 0.5 * dt, y + 0.5 * dt * k2)
+                k4 = rhs(t_prev + dt, y + dt * k3)
+                y_new = y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            else:
+                scale = tank.fill
+                sol = solve_ivp(rhs, (t_prev, t_prev + dt), y, method=sim.method,
+                                rtol=sim.tolerance, atol=sim.tolerance * scale)
+                if not sol.success:
+                    raise Breakdown(f"t = {t_prev:.4f} s: the {sim.method} integrator failed: "
+                                    f"{sol.message}")
+                y_new = sol.y[:, -1]
+            t = step * dt
+            if sim.smoothing_every and step % sim.smoothing_every == 0:
+                y_new = model.smooth(y_new)
+            _check(model, y_new, t, sim)
+            y = y_new
+            if callback is not None:
+                callback(t, y)
+            if step % every == 0 or step == n_steps:
+                rec.record(t, y)
+            if bar is not None:
+                bar.update(dt)
+    except Breakdown as e:
+        status, message = "breakdown", str(e)
+    except (np.linalg.LinAlgError, FloatingPointError, ValueError) as e:
+        status, message = "breakdown", f"t = {t:.4f} s: a BEM solve failed: {e}"
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - wall0
+    t_end = rec.t[-1] if rec.t else 0.0
+    return Result.from_rows(
+        t=np.array(rec.t), rows=rec.rows, probe_x=probe_x,
+        surface_x=model.x + 0.5 * tank.width,
+        summary={
+            "status": status,
+            "message": message,
+            "simulated_time": t_end,
+            "wall_time": wall,
+            "real_time_factor": t_end / wall if wall > 0 else math.inf,
+            "gravity": sim.gravity,
+            "time_step": dt,
+            "rayleigh_mu": model.mu,
+            "first_mode_period": 2 * math.pi / tank.natural_frequency(1, sim.gravity),
+            "warnings": [message] if message else [],
+        })
+
+
+def _check(model: PotentialFlowLiquid, y: np.ndarray, t: float, sim: Simulation) -> None:
+    """Raise :class:`Breakdown` if the state left the model's range of validity."""
+    xi, phi = model.split(y)
+    if not (np.all(np.isfinite(xi)) and np.all(np.isfinite(phi))):
+        raise Breakdown(f"t = {t:.4f} s: the state became non-finite (the solution blew up; "
+                        f"try a smaller simulation.dt or more smoothing)")
+    top = model.tank.height
+    i = int(np.argmax(xi))
+    if xi[i] >= top:
+        raise Breakdown(f"t = {t:.4f} s: the free surface reached the lid (z = {top} m) at "
+                        f"x = {model.x[i] + 0.5 * model.tank.width:.4f} m from the left wall")
+    i = int(np.argmin(xi))
+    if xi[i] <= 0.0:
+        raise Breakdown(f"t = {t:.4f} s: the free surface reached the bottom at "
+                        f"x = {model.x[i] + 0.5 * model.tank.width:.4f} m from the left wall")
+    slope = np.abs(model.d_dx @ xi)
+    i = int(np.argmax(slope))
+    if slope[i] > sim.max_slope:
+        raise Breakdown(f"t = {t:.4f} s: the free surface is too steep (|dxi/dx| = "
+                        f"{slope[i]:.2f} > simulation.max_slope = {sim.max_slope}) at x = "
+                        f"{model.x[i] + 0.5 * model.tank.width:.4f} m from the left wall: the "
+                        f"wave is breaking or overturning, which a single-valued surface "
+                        f"cannot represent")
