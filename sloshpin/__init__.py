@@ -1,0 +1,21 @@
+"""sloshpin: liquid sloshing in containers carried by robots and structures.
+
+The liquid is 2D fully nonlinear potential flow solved by a boundary-element method
+(Ortiz & Barhorst, "Modeling Fluid-Structure Interaction"). SI units throughout; the tank
+frame has its origin at the centre of the tank's bottom, x along the width, z up.
+"""
+
+from .added_mass import impulsive_added_mass
+from .liquid.model import Discretisation, Kinematics, PotentialFlowLiquid
+from .motion import Harmonic, Motion, MotionSum, Still, TableMotion, heave, pitch, sway
+from .result import Result
+from .simulate import Breakdown, Initial, Output, Simulation, run_prescribed
+from .tank import InputError, Liquid, Tank
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Breakdown", "Discretisation", "Harmonic", "Initial", "InputError", "Kinematics", "Liquid",
+    "Motion", "MotionSum", "Output", "PotentialFlowLiquid", "Result", "Simulation", "Still",
+    "TableMotion", "Tank", "heave", "impulsive_added_mass", "pitch", "run_prescribed", "sway",
+]
