@@ -18,11 +18,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
-
-_INV_2PI = 1.0 / (2.0 * np.pi)
-
 
 @dataclass(frozen=True)
 class Topology:
@@ -52,43 +50,57 @@ class Topology:
         object.__setattr__(self, "duplicate_point", self.slot_point[dup])
 
 
-def element_integrals(points: np.ndarray, a: np.ndarray, b: np.ndarray):
-    """Single- and double-layer integrals of every element against every collocation point.
+@numba.njit(cache=True, fastmath=True)
+def _integrals(px, pz, slot_xy, elem_a, elem_b, n_slots):  # pragma: no cover - compiled
+    """Element integrals accumulated per slot, transposed: (S, M) single and double layer.
 
-    Args:
-        points: collocation points, shape (M, 2).
-        a, b: element start and end coordinates, shape (E, 2).
-
-    Returns:
-        (ga, gb, ha, hb), each of shape (M, E): int G N_a dS, int G N_b dS,
-        int dG/dn N_a dS and int dG/dn N_b dS, with N_a, N_b the linear shape functions.
+    For a collocation point P and a straight element A -> B of length l, with s the
+    abscissa of P along the element from A and d its signed distance (positive outside),
+    u = sigma - s and r^2 = u^2 + d^2:
+        int ln r dsigma        = [u ln(r^2)/2 - u + d atan(u/d)]
+        int u ln r du          = [(r^2 ln(r^2) - u^2)/4]
+        int d / r^2 du         = atan(u/d)        (the angle the element subtends at P)
+        int u d / r^2 du       = d ln(r^2)/2
+    The inner loop runs over points so that it vectorises.
     """
-    d_ab = b - a
-    length = np.hypot(d_ab[:, 0], d_ab[:, 1])
-    tx, tz = d_ab[:, 0] / length, d_ab[:, 1] / length
-    # outward normal (tz, -tx) for a counter-clockwise boundary
-    px = points[:, 0:1] - a[:, 0]
-    pz = points[:, 1:2] - a[:, 1]
-    s = px * tx + pz * tz  # along the element, from a
-    d = px * tz - pz * tx  # signed distance, positive outside
-    u1 = -s
-    u2 = length - s
-    d2 = d * d
-    r1 = u1 * u1 + d2
-    r2 = u2 * u2 + d2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        l1 = np.where(r1 > 0.0, np.log(r1), 0.0)
-        l2 = np.where(r2 > 0.0, np.log(r2), 0.0)
-    j0 = np.arctan2(d * length, u1 * u2 + d2)  # angle the element subtends at the point
-    # int ln r dsigma and int (sigma - s) ln r dsigma, closed forms
-    i0 = 0.5 * (u2 * l2 - u1 * l1) - length + d * j0
-    i1 = 0.25 * (r2 * l2 - r1 * l1 - u2 * u2 + u1 * u1)
-    gb = -_INV_2PI * (i1 + s * i0) / length
-    ga = -_INV_2PI * i0 - gb
-    k1 = 0.5 * d * (l2 - l1)
-    hb = _INV_2PI * (k1 + s * j0) / length
-    ha = _INV_2PI * j0 - hb
-    return ga, gb, ha, hb
+    m = px.size
+    gt = np.zeros((n_slots, m))
+    ht = np.zeros((n_slots, m))
+    c = 1.0 / (2.0 * np.pi)
+    for e in range(elem_a.size):
+        a = elem_a[e]
+        b = elem_b[e]
+        ax = slot_xy[a, 0]
+        az = slot_xy[a, 1]
+        dx = slot_xy[b, 0] - ax
+        dz = slot_xy[b, 1] - az
+        length = np.sqrt(dx * dx + dz * dz)
+        inv = 1.0 / length
+        tx = dx * inv
+        tz = dz * inv
+        ga, gb, ha, hb = gt[a], gt[b], ht[a], ht[b]
+        for i in range(m):
+            qx = px[i] - ax
+            qz = pz[i] - az
+            s = qx * tx + qz * tz
+            d = qx * tz - qz * tx
+            u2 = length - s
+            d2 = d * d
+            r1 = s * s + d2
+            r2 = u2 * u2 + d2
+            # r = 0 only where a factor r^2 or u vanishes too: the tiny shift keeps log finite
+            l1 = np.log(r1 + 1e-300)
+            l2 = np.log(r2 + 1e-300)
+            j0 = np.arctan2(d * length, d2 - s * u2)
+            i0 = 0.5 * (u2 * l2 + s * l1) - length + d * j0
+            i1 = 0.25 * (r2 * l2 - r1 * l1 - u2 * u2 + s * s)
+            g_b = -c * (i1 + s * i0) * inv
+            gb[i] += g_b
+            ga[i] += -c * i0 - g_b
+            h_b = c * (0.5 * d * (l2 - l1) + s * j0) * inv
+            hb[i] += h_b
+            ha[i] += c * j0 - h_b
+    return gt, ht
 
 
 @dataclass
@@ -107,18 +119,14 @@ class Influence:
 
 def assemble(topo: Topology, slot_xy: np.ndarray, point_xy: np.ndarray) -> Influence:
     """Assemble G and K for nodes at ``slot_xy`` (S, 2); collocation at ``point_xy`` (M, 2)."""
-    ga, gb, ha, hb = element_integrals(point_xy, slot_xy[topo.elem_a], slot_xy[topo.elem_b])
-    n_slots = topo.slot_point.size
-    m = topo.n_points
-    g = np.zeros((m, n_slots))
-    g[:, topo.elem_a] += ga  # element starts are distinct slots, and so are element ends
-    g[:, topo.elem_b] += gb
-    hs = np.zeros((m, n_slots))
-    hs[:, topo.elem_a] += ha
-    hs[:, topo.elem_b] += hb
-    k = hs[:, topo.primary_slot]
-    k[:, topo.duplicate_point] += hs[:, topo.duplicate_slot]
-    k[np.diag_indices(m)] -= k.sum(axis=1)
+    gt, ht = _integrals(np.ascontiguousarray(point_xy[:, 0]), np.ascontiguousarray(point_xy[:, 1]),
+                        np.ascontiguousarray(slot_xy), topo.elem_a, topo.elem_b,
+                        topo.slot_point.size)
+    kt = ht[topo.primary_slot]
+    kt[topo.duplicate_point] += ht[topo.duplicate_slot]
+    k = np.ascontiguousarray(kt.T)
+    k[np.diag_indices(topo.n_points)] -= k.sum(axis=1)
+    g = np.ascontiguousarray(gt.T)
     return Influence(g=g, k=k)
 
 
