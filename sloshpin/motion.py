@@ -113,7 +113,7 @@ class MotionSum(Motion):
     def kinematics(self, t):
         acc = [np.zeros(3), np.zeros(3), np.zeros(3)]
         for term in self.terms:
-            for a, b in zip(acc, term.kinematics(t)):
+            for a, b in zip(acc, term.kinematics(t), strict=True):
                 a += b
         return acc[0], acc[1], acc[2]
 
@@ -170,7 +170,8 @@ class TableMotion(Motion):
             raise InputError(f"{key}: the table is empty")
         header = [h.strip().lower() for h in lines[0].split(",")]
         if header != ["t", "x", "z", "theta"]:
-            raise InputError(f"{key}: the first row must be the header t,x,z,theta; got {lines[0]!r}")
+            raise InputError(f"{key}: the first row must be the header t,x,z,theta; "
+                             f"got {lines[0]!r}")
         rows = []
         for i, ln in enumerate(lines[1:], start=2):
             try:

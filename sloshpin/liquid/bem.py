@@ -22,6 +22,7 @@ import numba
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
+
 @dataclass(frozen=True)
 class Topology:
     """Connectivity of a boundary mesh, fixed while the nodes move.
@@ -141,7 +142,7 @@ class MixedProblem:
     def __init__(self, infl: Influence, dirichlet_points: np.ndarray, dirichlet_slots: np.ndarray,
                  neumann_slots: np.ndarray, free_points: np.ndarray):
         self.infl = infl
-        self.dp, self.ds, self.ns, self.fp = dirichlet_points, dirichlet_slots, neumann_slots, free_points
+        self.dp, self.ds, self.ns = dirichlet_points, dirichlet_slots, neumann_slots
         a = np.hstack([-infl.g[:, dirichlet_slots], infl.k[:, free_points]])
         self.lu = lu_factor(a, check_finite=False)
 

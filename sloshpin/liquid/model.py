@@ -142,6 +142,19 @@ class PotentialFlowLiquid:
         self.mu = liquid.rayleigh_coefficient(tank, self.gravity)
         self._rho_e = liquid.density * tank.depth
         self.volume0 = tank.area * tank.depth
+        m = self.mesh
+        topo = m.topology
+        wall_e = m.wall_elements
+        fs_mask = np.ones(topo.elem_a.size, bool)
+        fs_mask[wall_e] = False
+        self._fs_elems = np.flatnonzero(fs_mask)[::-1]  # left to right
+        pos = np.empty(topo.slot_point.size, int)
+        pos[m.wall_slots] = np.arange(m.wall_slots.size)
+        self._wall_ea = pos[topo.elem_a[wall_e]]  # element ends as positions in wall_slots
+        self._wall_eb = pos[topo.elem_b[wall_e]]
+        self._wall_pts = topo.slot_point[m.wall_slots]
+        self._surface_points = np.arange(self.x.size)
+        self._dx = np.diff(self.x)
 
     # ------------------------------------------------------------------ state
     @property
@@ -238,14 +251,15 @@ class PotentialFlowLiquid:
         m = self.mesh
         n1 = self.x.size
         xi, phi = self.split(y)
-        g, mu, rho_e = self.gravity, self.mu, self._rho_e
+        g, mu = self.gravity, self.mu
         ux, uz = kin.velocity
         om = kin.omega
 
         slot_xy = m.slot_coordinates(xi)
         point_xy = m.point_coordinates(slot_xy)
         infl = assemble(m.topology, slot_xy, point_xy)
-        prob = MixedProblem(infl, np.arange(n1), m.surface_slots, m.wall_slots, m.free_points)
+        prob = MixedProblem(infl, self._surface_points, m.surface_slots, m.wall_slots,
+                            m.free_points)
 
         wall_xy = slot_xy[m.wall_slots]
         wn = m.wall_normals
@@ -258,11 +272,11 @@ class PotentialFlowLiquid:
         elen = np.hypot(*(slot_xy[m.topology.elem_b] - slot_xy[m.topology.elem_a]).T)
         if self.disc.compatibility:
             # eq. 40: zero net flux, corrected on the free surface where q is unknown
-            flux_fs = self._surface_integral(q_fs, elen)
-            flux_wall = 0.5 * np.sum(elen[m.wall_elements] * (
-                self._wall_q(q_wall, m.topology.elem_a[m.wall_elements])
-                + self._wall_q(q_wall, m.topology.elem_b[m.wall_elements])))
-            q_fs = q_fs - (flux_fs + flux_wall) / elen[self._fs_elements].sum()
+            e_fs = elen[self._fs_elems]
+            e_w = elen[m.wall_elements]
+            flux = 0.5 * (e_fs @ (q_fs[:-1] + q_fs[1:])
+                          + e_w @ (q_wall[self._wall_ea] + q_wall[self._wall_eb]))
+            q_fs = q_fs - flux / e_fs.sum()
 
         xi_x = self.d_dx @ xi
         dphi_dx = self.d_dx @ phi
@@ -291,45 +305,34 @@ class PotentialFlowLiquid:
         psi_fs = wx * vx + wz * vz - 0.5 * (vx * vx + vz * vz) - g * zrel[:n1] - mu * big_l[:n1]
         phi_t = psi_fs + vz * xi_t
 
+        rates = np.concatenate([xi_t, phi_t])
+        if not wrench:
+            return Evaluation(rates=rates, w0=None, h=None, kinetic=np.nan, potential=np.nan,
+                              volume=np.nan, max_slope=np.nan)
+        w0, hmat = self._wrench(prob, psi_fs, phi_all, big_l, zrel, slot_xy, kin)
+        kinetic, potential, area = self._energy(xi, phi_all, q_fs, q_wall, elen, kin)
+        return Evaluation(rates=rates, w0=w0, h=hmat, kinetic=kinetic, potential=potential,
+                          volume=area * self.tank.depth, max_slope=float(np.max(np.abs(xi_x))))
+
+    def _energy(self, xi, phi_all, q_fs, q_wall, elen, kin):
+        """Liquid kinetic and potential energy (J) and area (m^2), PHYSICS.md section 6."""
+        m = self.mesh
+        g, rho_e = self.gravity, self._rho_e
         q_slots = np.empty(m.topology.slot_point.size)
         q_slots[m.wall_slots] = q_wall
         q_slots[m.surface_slots] = q_fs
         phi_slots = phi_all[m.topology.slot_point]
         kinetic = 0.5 * rho_e * self._product_integral(phi_slots, q_slots, elen)
         area = float(self.weights @ xi)
-        sx = float(np.sum(np.diff(self.x) / 6.0 * (
+        sx = float(np.sum(self._dx / 6.0 * (
             2 * self.x[:-1] * xi[:-1] + self.x[:-1] * xi[1:] + self.x[1:] * xi[:-1]
             + 2 * self.x[1:] * xi[1:])))
-        sz = float(np.sum(np.diff(self.x) / 6.0 * (xi[:-1] ** 2 + xi[:-1] * xi[1:] + xi[1:] ** 2)))
+        sz = float(np.sum(self._dx / 6.0 * (xi[:-1] ** 2 + xi[:-1] * xi[1:] + xi[1:] ** 2)))
         potential = g * rho_e * (kin.height * area + kin.up[0] * sx + kin.up[1] * sz
                                  - 0.5 * self.tank.width * self.tank.fill ** 2)
-
-        w0 = hmat = None
-        if wrench:
-            w0, hmat = self._wrench(prob, psi_fs, phi_all, big_l, zrel, slot_xy, kin)
-        return Evaluation(rates=np.concatenate([xi_t, phi_t]), w0=w0, h=hmat, kinetic=kinetic,
-                          potential=potential, volume=area * self.tank.depth,
-                          max_slope=float(np.max(np.abs(xi_x))))
+        return kinetic, potential, area
 
     # ------------------------------------------------------------------ helpers
-    @property
-    def _fs_elements(self):
-        m = self.mesh
-        mask = np.ones(m.topology.elem_a.size, bool)
-        mask[m.wall_elements] = False
-        return np.flatnonzero(mask)
-
-    def _wall_q(self, q_wall, slots):
-        # q_wall is ordered as mesh.wall_slots; map slot indices to positions in it
-        pos = np.empty(self.mesh.topology.slot_point.size, int)
-        pos[self.mesh.wall_slots] = np.arange(self.mesh.wall_slots.size)
-        return q_wall[pos[slots]]
-
-    def _surface_integral(self, q_fs, elen):
-        # q_fs in point order (left to right); surface elements run right to left
-        e = elen[self._fs_elements][::-1]
-        return 0.5 * float(np.sum(e * (q_fs[:-1] + q_fs[1:])))
-
     def _product_integral(self, f, q, elen):
         a, b = self.mesh.topology.elem_a, self.mesh.topology.elem_b
         return float(np.sum(elen / 6.0 * (2 * f[a] * q[a] + f[a] * q[b] + f[b] * q[a]
@@ -368,16 +371,13 @@ class PotentialFlowLiquid:
             ut2[start:start + slots.size] = (dphi - wt) ** 2
             start += slots.size
         w2 = (ux + om * wall_xy[:, 1]) ** 2 + (uz - om * wall_xy[:, 0]) ** 2
-        wpt = sp[m.wall_slots]
+        wpt = self._wall_pts
         rho = self.liquid.density
         p = -rho * psi_w
         p[:, 0] = -rho * (psi_w[:, 0] + 0.5 * ut2 - 0.5 * w2 + self.gravity * zrel[wpt]
                           + self.mu * big_l[wpt])
         # integrate p n and p (r x n)_y over the wall elements, linear p and r
-        pos = np.empty(sp.size, int)
-        pos[m.wall_slots] = np.arange(m.wall_slots.size)
-        ea = pos[m.topology.elem_a[m.wall_elements]]
-        eb = pos[m.topology.elem_b[m.wall_elements]]
+        ea, eb = self._wall_ea, self._wall_eb
         ra, rb = wall_xy[ea], wall_xy[eb]
         ln = np.hypot(*(rb - ra).T)[:, None]
         nrm = wn[ea]

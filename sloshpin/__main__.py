@@ -1,0 +1,5 @@
+"""``python -m sloshpin`` is the ``sloshpin`` command."""
+
+from .cli import main
+
+raise SystemExit(main())

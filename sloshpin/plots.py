@@ -1,0 +1,167 @@
+"""Standard figures of a run: probe elevations, surface snapshots, wrench, energy and volume.
+
+Figures are built on :class:`matplotlib.figure.Figure` directly (Agg canvas), so plotting
+neither needs a display nor changes pyplot's global backend; pyplot is used only to show
+them on request.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .result import Result
+
+DPI = 120
+SNAPSHOTS = 6
+
+
+def plot_result(result: Result, directory: str | Path | None = None,
+                show: bool = False) -> list[Path]:
+    """Draw the standard figures of ``result``.
+
+    Args:
+        result: a run's result (a broken-down run plots what it computed).
+        directory: write elevation.png, surface.png, wrench.png and energy.png here
+            (created); None writes nothing.
+        show: also open the figures in a window (pyplot's interactive backend).
+
+    Returns:
+        The PNG files written (empty when ``directory`` is None or there are no samples).
+    """
+    if result.t.size == 0:
+        return []
+    figures = {
+        "elevation.png": _elevation(result, show),
+        "surface.png": _surface(result, show),
+        "wrench.png": _wrench(result, show),
+        "energy.png": _energy(result, show),
+    }
+    written = []
+    if directory is not None:
+        d = Path(directory)
+        d.mkdir(parents=True, exist_ok=True)
+        for name, fig in figures.items():
+            fig.savefig(d / name, dpi=DPI)
+            written.append(d / name)
+    if show:
+        import matplotlib.pyplot as plt
+
+        plt.show()
+    return written
+
+
+def _figure(show: bool, rows: int = 1) -> tuple[Figure, list]:
+    """A figure with ``rows`` axes sharing the time axis, laid out tightly."""
+    size = (8.0, 2.2 + 1.8 * rows)
+    if show:
+        import matplotlib.pyplot as plt
+
+        fig = plt.figure(figsize=size, layout="tight")
+    else:
+        fig = Figure(figsize=size, layout="tight")
+    axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    return fig, list(axes)
+
+
+def _still_level(result: Result) -> float:
+    """Still-liquid depth, m: the mean of the first surface (the volume is conserved)."""
+    x, xi = result.surface_x, result.surface_elevation[0]
+    area = 0.5 * float(np.sum(np.diff(x) * (xi[:-1] + xi[1:])))
+    return area / float(x[-1] - x[0])
+
+
+def _time_label(result: Result) -> str:
+    label = "time t (s)"
+    if result.status == "breakdown":
+        label += f"  [run broke down at t = {result.t[-1]:.3f} s]"
+    return label
+
+
+def _elevation(result: Result, show: bool) -> Figure:
+    """(a) elevation above the still level at each probe (or at the walls if no probes)."""
+    fig, (ax,) = _figure(show)
+    h = _still_level(result)
+    if result.probe_x.size:
+        series = [(f"probe at x = {x:.3f} m", result.probe_elevation[:, j])
+                  for j, x in enumerate(result.probe_x)]
+        title = "Free-surface elevation at the probes"
+    else:
+        # no probes asked for: the walls are where elevations are largest
+        series = [("left wall (x = 0 m)", result.surface_elevation[:, 0]),
+                  (f"right wall (x = {result.surface_x[-1]:.3f} m)",
+                   result.surface_elevation[:, -1])]
+        title = "Free-surface elevation at the walls (no probes given)"
+    for label, xi in series:
+        ax.plot(result.t, 1e3 * (xi - h), label=label)
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set(xlabel=_time_label(result), ylabel=f"elevation above still level {h:.3g} m (mm)",
+           title=title)
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+def _snapshot_indices(n: int) -> list[int]:
+    return sorted(set(np.linspace(0, n - 1, min(SNAPSHOTS, n)).round().astype(int).tolist()))
+
+
+def _surface(result: Result, show: bool) -> Figure:
+    """(b) the free surface at about six evenly spaced times, with walls and still level."""
+    fig, (ax,) = _figure(show)
+    fig.set_size_inches(8.0, 4.5)
+    x, h = result.surface_x, _still_level(result)
+    idx = _snapshot_indices(result.t.size)
+    colours = _viridis(len(idx))
+    for c, i in zip(colours, idx):
+        ax.plot(x, result.surface_elevation[i], color=c, label=f"t = {result.t[i]:.2f} s")
+    ax.axhline(h, color="0.4", ls="--", lw=1.0, label=f"still level {h:.3g} m")
+    for wall in (x[0], x[-1]):
+        ax.axvline(wall, color="0.2", lw=3.0)
+    pad = 0.02 * (x[-1] - x[0])
+    ax.set_xlim(x[0] - pad, x[-1] + pad)
+    ax.set(xlabel="x from the left wall (m)", ylabel="surface height above the bottom (m)",
+           title="Free surface in the tank frame (walls in black)")
+    ax.legend(loc="best", fontsize="small", ncol=2)
+    return fig
+
+
+def _viridis(n: int) -> list:
+    from matplotlib import colormaps
+
+    cmap = colormaps["viridis"]
+    return [cmap(v) for v in np.linspace(0.0, 0.9, n)]
+
+
+def _wrench(result: Result, show: bool) -> Figure:
+    """(c) force (fx, fz) and moment (my) of the liquid on the tank, in the tank frame."""
+    fig, axes = _figure(show, rows=3)
+    fig.set_size_inches(8.0, 7.0)
+    parts = [(0, "fx (N)", "C0"), (2, "fz (N)", "C1"), (4, "my (N m)", "C2")]
+    for ax, (col, label, colour) in zip(axes, parts):
+        ax.plot(result.t, result.wrench[:, col], color=colour)
+        ax.set_ylabel(label)
+    axes[0].set_title("Liquid's force and moment on the tank (tank frame, about its origin)")
+    axes[-1].set_xlabel(_time_label(result))
+    return fig
+
+
+def _energy(result: Result, show: bool) -> Figure:
+    """(d) liquid kinetic, potential and total energy, and the relative volume drift."""
+    fig, (ax_e, ax_v) = _figure(show, rows=2)
+    fig.set_size_inches(8.0, 6.0)
+    kinetic, potential = result.energy[:, 2], result.energy[:, 3]
+    ax_e.plot(result.t, kinetic, label="liquid kinetic")
+    ax_e.plot(result.t, potential, label="liquid potential")
+    ax_e.plot(result.t, kinetic + potential, "k", lw=1.2, label="liquid total")
+    ax_e.set(ylabel="energy (J)",
+             title="Liquid energy (potential relative to the still liquid at the origin)")
+    ax_e.legend(loc="best", fontsize="small")
+    v0 = result.volume[0]
+    ax_v.plot(result.t, 1e6 * (result.volume - v0) / v0, color="C3")
+    ax_v.set(xlabel=_time_label(result), ylabel="volume drift (ppm of V(0))",
+             title=f"Liquid volume, V(0) = {v0:.4g} m^3")
+    return fig

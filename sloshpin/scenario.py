@@ -1,0 +1,455 @@
+"""Scenario files: TOML -> validated objects, every key checked (DESIGN.md section 5).
+
+A scenario names a tank, its liquid, the tank's prescribed motion, the initial condition,
+the numerical settings and what to record. Every error raised here is an
+:class:`~sloshpin.tank.InputError` whose message starts with the file name and names the
+``table.key`` at fault and what it allows.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .motion import Harmonic, Motion, MotionSum, Still, TableMotion
+from .result import Result
+from .simulate import METHODS, Initial, Output, Simulation, run_prescribed
+from .tank import InputError, Liquid, Tank
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python 3.10 only
+    import tomli as tomllib
+
+_REQUIRED = object()  # marks a key without a default
+
+# What each key holds, quoted in error messages: units and allowed range.
+KEYS: dict[str, dict[str, str]] = {
+    "tank": {
+        "width": "number, m, > 0 (inner width b along x, the slosh direction)",
+        "height": "number, m, > 0 (inner height up to the lid)",
+        "depth": "number, m, > 0 (inner depth E along y)",
+        "fill": "number, m, 0 < fill < height (still-liquid depth h)",
+    },
+    "liquid": {
+        "density": "number, kg/m^3, > 0 (default 1000)",
+        "damping": "number, first-mode damping ratio in [0, 1] (default 0)",
+    },
+    "motion": {
+        "type": "one of none, sway, heave, pitch, table, sum (default none)",
+        "amplitude": "number, m for sway and heave, rad for pitch",
+        "period": "number, s, > 0",
+        "phase": "number, rad (default 0)",
+        "file": "string, CSV t,x,z,theta, relative to the scenario file",
+        "clamped": "true or false: the table starts and ends at rest (default false)",
+        "components": "list of [[motion.components]] tables (sway, heave, pitch, table)",
+    },
+    "initial": {
+        "surface": "one of flat, level, mode1, mode (default flat)",
+        "surface_amplitude": "number, m, elevation at the left wall for mode1 / mode (default 0)",
+        "mode": "integer >= 1, the mode number for surface = mode (default 1)",
+        "velocity": "one of with-tank, rest (default with-tank)",
+    },
+    "simulation": {
+        "duration": "number, s, > 0 (default 10)",
+        "dt": "number, s, > 0 (default: first sloshing period / 100)",
+        "method": f"one of {', '.join(METHODS)} (default rk4)",
+        "tolerance": "number in (0, 0.1], relative tolerance of adaptive methods (default 1e-6)",
+        "elements": "integer in [8, 2000], free-surface elements (default 40)",
+        "gravity": "number, m/s^2, > 0 (default 9.81)",
+        "smoothing_every": "integer >= 0, steps between smoothing passes, 0 = off (default 10)",
+        "max_slope": "number > 0, stop when |dxi/dx| exceeds it (default 5)",
+    },
+    "output": {
+        "probes": "list of numbers, m from the left wall, each in [0, tank.width] (default [])",
+        "sample_interval": "number, s, > 0 (default about 0.02)",
+        "plots": "true or false: write PNG plots from the CLI (default true)",
+    },
+}
+
+# Motion keys allowed for each motion type (besides "type").
+_MOTION_KEYS = {
+    "none": (),
+    "sway": ("amplitude", "period", "phase"),
+    "heave": ("amplitude", "period", "phase"),
+    "pitch": ("amplitude", "period", "phase"),
+    "table": ("file", "clamped"),
+    "sum": ("components",),
+}
+_COMPONENT_TYPES = ("sway", "heave", "pitch", "table")
+
+# Tables and keys of the design that later issues implement: refused with a clear reason.
+_NOT_YET = {
+    "structure": "coupled runs (a structure carrying the tank, [structure]) are not available "
+                 "yet in this version of sloshpin; prescribe the tank's motion with [motion]",
+    "controller": "controllers ([controller]) belong to coupled runs, which are not available "
+                  "yet in this version of sloshpin; prescribe the tank's motion with [motion]",
+}
+_NOT_YET_KEYS = {
+    "output.html": "the HTML animation export (output.html) is not available yet in this "
+                   "version of sloshpin",
+}
+
+
+@dataclass
+class Scenario:
+    """A complete prescribed-motion run, as read from a scenario file.
+
+    Attributes:
+        tank, liquid, motion, initial, simulation, output: the validated parameters.
+        source: the scenario file (None for a scenario built in Python).
+        motion_spec: the ``[motion]`` table as read (table paths made absolute), for the
+            run's summary; None describes ``motion`` from the object itself.
+    """
+
+    tank: Tank
+    liquid: Liquid
+    motion: Motion = field(default_factory=Still)
+    initial: Initial = field(default_factory=Initial)
+    simulation: Simulation = field(default_factory=Simulation)
+    output: Output = field(default_factory=Output)
+    source: Path | None = None
+    motion_spec: dict | None = None
+
+    def parameters(self) -> dict[str, Any]:
+        """The scenario as plain dicts (for summary.json): one entry per table, plus source."""
+        return {
+            "tank": asdict(self.tank),
+            "liquid": asdict(self.liquid),
+            "motion": self.motion_spec if self.motion_spec is not None
+            else describe_motion(self.motion),
+            "initial": asdict(self.initial),
+            "simulation": asdict(self.simulation),
+            "output": asdict(self.output),
+            "source": str(self.source) if self.source is not None else None,
+        }
+
+
+def describe_motion(motion: Motion) -> dict[str, Any]:
+    """A motion object as a dict in the scenario file's terms (tables give their time span)."""
+    if isinstance(motion, Still):
+        return {"type": "none", "pose": list(motion.pose)}
+    if isinstance(motion, Harmonic):
+        return {"type": motion.axis, "amplitude": motion.amplitude, "period": motion.period,
+                "phase": motion.phase}
+    if isinstance(motion, MotionSum):
+        return {"type": "sum", "components": [describe_motion(m) for m in motion.terms]}
+    if isinstance(motion, TableMotion):
+        return {"type": "table", "t_start": motion.t0, "t_end": motion.t1}
+    return {"type": type(motion).__name__}
+
+
+# ---------------------------------------------------------------------------- loading
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file.
+
+    Args:
+        path: the TOML file. Table files named in it are relative to its folder.
+
+    Raises:
+        InputError: the file cannot be read, is not valid TOML, or any key is unknown, of
+            the wrong type or out of range; the message starts with the file name.
+    """
+    path = Path(path)
+    with in_file(path):
+        doc = _read_toml(path)
+        return _build(doc, path)
+
+
+@contextmanager
+def in_file(path: str | Path | None) -> Iterator[None]:
+    """Prefix the message of any :class:`InputError` raised inside with ``path``."""
+    try:
+        yield
+    except InputError as e:
+        msg = str(e)
+        if path is None or msg.startswith(f"{path}:"):
+            raise
+        raise InputError(f"{path}: {msg}") from None
+
+
+def _read_toml(path: Path) -> dict:
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except OSError as e:
+        raise InputError(f"cannot read the scenario file: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise InputError(f"not a valid TOML file: {e}") from None
+    except UnicodeDecodeError:
+        raise InputError("not a valid TOML file: it is not UTF-8 text") from None
+
+
+def _build(doc: dict, path: Path) -> Scenario:
+    for name, reason in _NOT_YET.items():
+        if name in doc:
+            raise InputError(reason)
+    _check_keys(doc, KEYS, "", what="tables")
+    tables = {name: _table(doc, name) for name in KEYS}
+    if "tank" not in doc:
+        raise InputError("the [tank] table is required: width, height, depth, fill (m)")
+    tank = _tank(tables["tank"])
+    liquid = _liquid(tables["liquid"])
+    motion, spec = _motion(tables["motion"], path.parent) if "motion" in doc \
+        else (Still(), {"type": "none"})
+    initial = _initial(tables["initial"])
+    simulation = _simulation(tables["simulation"])
+    output = _output(tables["output"], tank)
+    _check_table_span(motion, spec, simulation)
+    return Scenario(tank=tank, liquid=liquid, motion=motion, initial=initial,
+                    simulation=simulation, output=output, source=path, motion_spec=spec)
+
+
+def _tank(t: dict) -> Tank:
+    _check_keys(t, KEYS["tank"], "tank")
+    missing = [k for k in KEYS["tank"] if k not in t]
+    if missing:
+        raise InputError(f"[tank] is missing the required key(s) {', '.join(missing)}; "
+                         f"give width, height, depth and fill, in m")
+    return Tank(**{k: _number(t, "tank", k) for k in KEYS["tank"]})
+
+
+def _liquid(t: dict) -> Liquid:
+    _check_keys(t, KEYS["liquid"], "liquid")
+    d = Liquid()
+    return Liquid(density=_number(t, "liquid", "density", d.density),
+                  damping=_number(t, "liquid", "damping", d.damping))
+
+
+def _motion(t: dict, folder: Path) -> tuple[Motion, dict]:
+    """Build the ``[motion]`` table; returns the motion and its description for summaries."""
+    # an empty [motion] is a tank at rest; any other key needs the type to make sense
+    kind = _choice(t, "motion", "type", tuple(_MOTION_KEYS), _REQUIRED if t else "none")
+    _check_keys(t, ("type", *_MOTION_KEYS[kind]), "motion",
+                what=f"keys for a motion of type {kind!r}")
+    if kind == "none":
+        return Still(), {"type": "none"}
+    if kind == "sum":
+        comps = t.get("components", _REQUIRED)
+        if comps is _REQUIRED:
+            raise InputError("motion.components is required for type = 'sum': add one "
+                             "[[motion.components]] table per motion to superpose")
+        if not isinstance(comps, list) or not comps or \
+                not all(isinstance(c, dict) for c in comps):
+            raise InputError(f"motion.components must be a non-empty list of tables "
+                             f"([[motion.components]]), got {comps!r}")
+        built = [_component(c, i, folder) for i, c in enumerate(comps, start=1)]
+        return MotionSum(tuple(m for m, _ in built)), \
+            {"type": "sum", "components": [s for _, s in built]}
+    return _single_motion(t, kind, folder, "motion")
+
+
+def _component(t: dict, index: int, folder: Path) -> tuple[Motion, dict]:
+    where = f"motion.components[{index}]"
+    kind = _choice(t, where, "type", _COMPONENT_TYPES)
+    _check_keys(t, ("type", *_MOTION_KEYS[kind]), where,
+                what=f"keys for a component of type {kind!r}")
+    try:
+        return _single_motion(t, kind, folder, where)
+    except InputError as e:
+        # the motion classes say "motion.key": say which component
+        msg = str(e)
+        raise InputError(msg if msg.startswith(where) else f"{where}: {msg}") from None
+
+
+def _single_motion(t: dict, kind: str, folder: Path, where: str) -> tuple[Motion, dict]:
+    if kind == "table":
+        return _table_motion(t, folder, where)
+    values = {"amplitude": _number(t, where, "amplitude"), "period": _number(t, where, "period"),
+              "phase": _number(t, where, "phase", 0.0)}
+    return Harmonic(kind, **values), {"type": kind, **values}
+
+
+def _table_motion(t: dict, folder: Path, where: str) -> tuple[Motion, dict]:
+    name = _string(t, where, "file")
+    clamped = _boolean(t, where, "clamped", False)
+    file = Path(name).expanduser()
+    if not file.is_absolute():
+        file = folder / file
+    try:
+        table = TableMotion.from_csv(file, clamped=clamped)
+    except UnicodeDecodeError:
+        # from_csv reports OSError only; a binary file fails while decoding
+        raise InputError(f"{where}.file ({file}): cannot read the table: it is not "
+                         f"UTF-8 text") from None
+    if table.t0 > 0.0:
+        # before its first row the spline would be held at its end values, velocity included
+        raise InputError(f"{where}.file ({file}): the table must start at t <= 0 s (runs "
+                         f"start at t = 0), its first row is at t = {table.t0} s")
+    return table, {"type": "table", "file": str(file.resolve()), "clamped": clamped}
+
+
+def _check_table_span(motion: Motion, spec: dict, sim: Simulation) -> None:
+    if sim.duration > motion.end_time + 1e-12:
+        raise InputError(f"simulation.duration = {sim.duration} s runs past the end of the "
+                         f"motion table ({_table_files(spec)}) at t = {motion.end_time} s; "
+                         f"shorten simulation.duration or extend the table")
+
+
+def _table_files(spec: dict) -> str:
+    if spec["type"] == "table":
+        return spec["file"]
+    return ", ".join(c["file"] for c in spec.get("components", []) if c["type"] == "table")
+
+
+def _initial(t: dict) -> Initial:
+    _check_keys(t, KEYS["initial"], "initial")
+    surface = _choice(t, "initial", "surface", ("flat", "level", "mode1", "mode"), "flat")
+    amplitude = _number(t, "initial", "surface_amplitude", 0.0)
+    mode = _integer(t, "initial", "mode", 1)
+    if amplitude != 0.0 and surface not in ("mode1", "mode"):
+        raise InputError(f"initial.surface_amplitude applies to surface = 'mode1' or 'mode' "
+                         f"only; remove it or set the surface (got surface = {surface!r})")
+    if "mode" in t and surface != "mode":
+        raise InputError(f"initial.mode applies to surface = 'mode' only "
+                         f"(got surface = {surface!r})")
+    velocity = _choice(t, "initial", "velocity", ("with-tank", "rest"), "with-tank")
+    return Initial(surface=surface, surface_amplitude=amplitude, mode=mode, velocity=velocity)
+
+
+def _simulation(t: dict) -> Simulation:
+    _check_keys(t, KEYS["simulation"], "simulation")
+    d = Simulation()  # the defaults live in one place: the dataclass
+    return Simulation(
+        duration=_number(t, "simulation", "duration", d.duration),
+        dt=_number(t, "simulation", "dt", d.dt),
+        method=_choice(t, "simulation", "method", METHODS, d.method),
+        tolerance=_number(t, "simulation", "tolerance", d.tolerance),
+        elements=_integer(t, "simulation", "elements", d.elements),
+        gravity=_number(t, "simulation", "gravity", d.gravity),
+        smoothing_every=_integer(t, "simulation", "smoothing_every", d.smoothing_every),
+        max_slope=_number(t, "simulation", "max_slope", d.max_slope),
+    )
+
+
+def _output(t: dict, tank: Tank) -> Output:
+    for key, reason in _NOT_YET_KEYS.items():
+        if key.split(".", 1)[1] in t:
+            raise InputError(reason)
+    _check_keys(t, KEYS["output"], "output")
+    probes = t.get("probes", [])
+    if not isinstance(probes, list) or not all(_is_number(p) for p in probes):
+        raise InputError(f"output.probes must be a list of numbers ({KEYS['output']['probes']}),"
+                         f" got {probes!r}")
+    for i, p in enumerate(probes):
+        if not (math.isfinite(p) and 0.0 <= p <= tank.width):
+            raise InputError(f"output.probes[{i}] = {p} m is outside the tank: probes are x "
+                             f"from the left wall, in [0, tank.width = {tank.width}] m")
+    d = Output()
+    return Output(probes=tuple(float(p) for p in probes),
+                  sample_interval=_number(t, "output", "sample_interval", d.sample_interval),
+                  plots=_boolean(t, "output", "plots", d.plots))
+
+
+# ---------------------------------------------------------------------------- key checks
+def _table(doc: dict, name: str) -> dict:
+    t = doc.get(name, {})
+    if not isinstance(t, dict):
+        raise InputError(f"{name} must be a table ([{name}]), got {t!r}")
+    return t
+
+
+def _check_keys(t: dict, allowed, where: str, what: str = "") -> None:
+    """Raise for the first key of ``t`` not in ``allowed``, listing the allowed ones."""
+    allowed = sorted(allowed)
+    for key in t:
+        if key in allowed:
+            continue
+        name = f"{where}.{key}" if where else key
+        kind = what or f"keys in [{where}]"
+        close = difflib.get_close_matches(key, allowed, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        label = "key" if where else "table or top-level key"
+        raise InputError(f"unknown {label} {name}{hint}; allowed {kind}: {', '.join(allowed)}")
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _describe(where: str, key: str) -> str:
+    table = where.split("[", 1)[0]
+    return KEYS.get(table, {}).get(key, "")
+
+
+def _get(t: dict, where: str, key: str, default: Any) -> Any:
+    if key in t:
+        return t[key]
+    if default is _REQUIRED:
+        raise InputError(f"{where}.{key} is required ({_describe(where, key)})")
+    return default
+
+
+def _number(t: dict, where: str, key: str, default: Any = _REQUIRED) -> Any:
+    v = _get(t, where, key, default)
+    if v is default and default is not _REQUIRED:
+        return v
+    if not _is_number(v):
+        raise InputError(f"{where}.{key} must be a number ({_describe(where, key)}), got {v!r}")
+    return float(v)
+
+
+def _integer(t: dict, where: str, key: str, default: Any = _REQUIRED) -> Any:
+    v = _get(t, where, key, default)
+    if v is default and default is not _REQUIRED:
+        return v
+    if not isinstance(v, int) or isinstance(v, bool):
+        raise InputError(f"{where}.{key} must be an integer ({_describe(where, key)}), "
+                         f"got {v!r}")
+    return v
+
+
+def _boolean(t: dict, where: str, key: str, default: Any = _REQUIRED) -> Any:
+    v = _get(t, where, key, default)
+    if not isinstance(v, bool):
+        raise InputError(f"{where}.{key} must be true or false, got {v!r}")
+    return v
+
+
+def _string(t: dict, where: str, key: str, default: Any = _REQUIRED) -> Any:
+    v = _get(t, where, key, default)
+    if not isinstance(v, str):
+        raise InputError(f"{where}.{key} must be a string ({_describe(where, key)}), got {v!r}")
+    return v
+
+
+def _choice(t: dict, where: str, key: str, choices: tuple[str, ...],
+            default: Any = _REQUIRED) -> str:
+    v = _get(t, where, key, default)
+    if v not in choices or not isinstance(v, str):
+        raise InputError(f"{where}.{key} must be one of {', '.join(choices)}, got {v!r}")
+    return v
+
+
+# ---------------------------------------------------------------------------- running
+def run(scenario_or_path: Scenario | str | Path, progress: bool = True) -> Result:
+    """Run a scenario (or a scenario file) with its prescribed tank motion.
+
+    Args:
+        scenario_or_path: a :class:`Scenario` or the path of a scenario file.
+        progress: show a progress bar on runs that take more than two seconds.
+
+    Returns:
+        The :class:`~sloshpin.result.Result`; its ``summary`` also holds the scenario's
+        parameters (``tank``, ``liquid``, ``motion``, ``initial``, ``simulation``,
+        ``output``) and ``source``. On breakdown ``status == "breakdown"``.
+
+    Raises:
+        InputError: bad input, the message prefixed with the scenario file's name.
+    """
+    from . import __version__
+
+    sc = scenario_or_path if isinstance(scenario_or_path, Scenario) \
+        else load_scenario(scenario_or_path)
+    with in_file(sc.source):
+        result = run_prescribed(sc.tank, sc.liquid, sc.motion, sc.initial, sc.simulation,
+                                sc.output, progress=progress)
+    result.summary.update(sc.parameters())
+    result.summary["sloshpin_version"] = __version__
+    return result
