@@ -16,6 +16,7 @@ import math
 import time
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 import sloshpin as sp
 
@@ -44,30 +45,31 @@ def study(tank, liquid, motion, duration, elements, dts, label):
     print("-- refinement in elements (dt = T_1/200):")
     runs = []
     for n in elements:
-        res, wall = run(tank, liquid, motion, duration, n, t1 / 200, t1 / 200)
+        res, wall = run(tank, liquid, motion, duration, n, t1 / 200, None)
         runs.append(res)
         print(f"   N = {n:4d}: status {res.status}, peak |eta| = "
               f"{np.abs(res.probe_elevation[:, 0] - tank.fill).max() * 1e3:.3f} mm, "
               f"wall {wall:.1f} s {res.message}")
     _errors(runs, elements, tank, "N")
-    print("-- refinement in time step (N = %d, smoothing every 10 steps):" % elements[-2])
+    print(f"-- refinement in time step (N = {elements[-2]}, smoothing every 10 steps):")
     runs = []
     for k in dts:
-        # samples every T_1/25: a time common to every step size
-        res, wall = run(tank, liquid, motion, duration, elements[-2], t1 / k, t1 / 25)
+        res, wall = run(tank, liquid, motion, duration, elements[-2], t1 / k, t1 / k)
         runs.append(res)
         print(f"   dt = T_1/{k:<4d}: status {res.status}, wall {wall:.1f} s")
     _errors(runs, dts, tank, "1/dt")
 
 
 def _errors(runs, levels, tank, name):
-    ref = runs[-1]
-    n = min(len(r.t) for r in runs)
-    eta_ref = ref.probe_elevation[:n, 0] - tank.fill
-    peak = np.abs(eta_ref).max()
+    # compare on a common time grid: each run's samples (every step or 0.02 s) are
+    # interpolated by a cubic spline, whose error is far below the differences measured
+    t_end = min(r.t[-1] for r in runs)
+    tc = np.linspace(0.0, t_end, 4000)
+    curves = [CubicSpline(r.t, r.probe_elevation[:, 0] - tank.fill)(tc) for r in runs]
+    peak = np.abs(curves[-1]).max()
     errs = []
-    for r, lev in zip(runs[:-1], levels[:-1]):
-        e = np.abs(r.probe_elevation[:n, 0] - ref.probe_elevation[:n, 0]).max() / peak
+    for c, lev in zip(curves[:-1], levels[:-1], strict=True):
+        e = np.abs(c - curves[-1]).max() / peak
         errs.append(e)
         print(f"   {name} = {lev}: max error vs finest = {100 * e:.3f} % of the peak")
     for i in range(len(errs) - 1):
@@ -106,7 +108,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="coarser levels, shorter runs")
     args = ap.parse_args()
     elements = (20, 40, 60) if args.quick else (20, 30, 40, 60, 80, 120)
-    dts = (25, 50, 100, 200) if not args.quick else (25, 50, 100, 200)
+    dts = (25, 50, 100, 200, 400) if not args.quick else (25, 50, 100, 200)
     if args.case in ("all", "fig5"):
         tank, liquid, motion, duration = fig5_case(duration=6.0 if args.quick else 10.0)
         study(tank, liquid, motion, duration, elements, dts, "Fig. 5, A = 25 mm, T_p = 1.6 s")
