@@ -9,6 +9,7 @@ from .added_mass import impulsive_added_mass
 from .liquid.model import Discretisation, Kinematics, PotentialFlowLiquid
 from .motion import Harmonic, Motion, MotionSum, Still, TableMotion, heave, pitch, sway
 from .result import Result
+from .scenario import Scenario, load_scenario, run
 from .simulate import Breakdown, Initial, Output, Simulation, run_prescribed
 from .tank import InputError, Liquid, Tank
 
@@ -18,4 +19,5 @@ __all__ = [
     "Breakdown", "Discretisation", "Harmonic", "Initial", "InputError", "Kinematics", "Liquid",
     "Motion", "MotionSum", "Output", "PotentialFlowLiquid", "Result", "Simulation", "Still",
     "TableMotion", "Tank", "heave", "impulsive_added_mass", "pitch", "run_prescribed", "sway",
+    "Scenario", "load_scenario", "run",
 ]

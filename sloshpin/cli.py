@@ -36,6 +36,7 @@ def build_parser() -> argparse.ArgumentParser:
                                        "DIR/summary.json and PNG plots.")
     p_run.add_argument("scenario", metavar="SCENARIO.toml", help="the scenario file")
     _add_output_options(p_run)
+    p_run.set_defaults(subparser=p_run)  # for usage errors that show this command's usage
 
     p_demo = sub.add_parser("demo", help="run a bundled demo",
                             description="Run a bundled demo scenario (the same as "
@@ -43,6 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     p_demo.add_argument("name", nargs="?", metavar="NAME", help="the demo to run")
     p_demo.add_argument("--list", action="store_true", help="list the demos and exit")
     _add_output_options(p_demo)
+    p_demo.set_defaults(subparser=p_demo)
     return parser
 
 
@@ -57,15 +59,14 @@ def _add_output_options(p: argparse.ArgumentParser) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    args = build_parser().parse_args(argv)
     if args.command == "demo" and args.list:
         _list_demos()
         return EXIT_OK
     if args.command == "demo" and args.name is None:
-        parser.error("demo: give the NAME of a demo, or --list to see them")
+        args.subparser.error("give the NAME of a demo, or --list to see them")
     if args.out is None:
-        parser.error(f"{args.command}: the output folder is required: --out DIR")
+        args.subparser.error("the output folder is required: --out DIR")
     try:
         path = demo_path(args.name) if args.command == "demo" else Path(args.scenario)
         scenario = load_scenario(path)

@@ -53,9 +53,9 @@ def plot_result(result: Result, directory: str | Path | None = None,
     return written
 
 
-def _figure(show: bool, rows: int = 1) -> tuple[Figure, list]:
-    """A figure with ``rows`` axes sharing the time axis, laid out tightly."""
-    size = (8.0, 2.2 + 1.8 * rows)
+def _figure(show: bool, rows: int = 1, height: float = 4.0) -> tuple[Figure, list]:
+    """A figure 8 x ``height`` inches with ``rows`` axes sharing the x axis, laid out tightly."""
+    size = (8.0, height)
     if show:
         import matplotlib.pyplot as plt
 
@@ -111,12 +111,11 @@ def _snapshot_indices(n: int) -> list[int]:
 
 def _surface(result: Result, show: bool) -> Figure:
     """(b) the free surface at about six evenly spaced times, with walls and still level."""
-    fig, (ax,) = _figure(show)
-    fig.set_size_inches(8.0, 4.5)
+    fig, (ax,) = _figure(show, height=4.5)
     x, h = result.surface_x, _still_level(result)
     idx = _snapshot_indices(result.t.size)
     colours = _viridis(len(idx))
-    for c, i in zip(colours, idx):
+    for c, i in zip(colours, idx, strict=True):
         ax.plot(x, result.surface_elevation[i], color=c, label=f"t = {result.t[i]:.2f} s")
     ax.axhline(h, color="0.4", ls="--", lw=1.0, label=f"still level {h:.3g} m")
     for wall in (x[0], x[-1]):
@@ -125,7 +124,8 @@ def _surface(result: Result, show: bool) -> Figure:
     ax.set_xlim(x[0] - pad, x[-1] + pad)
     ax.set(xlabel="x from the left wall (m)", ylabel="surface height above the bottom (m)",
            title="Free surface in the tank frame (walls in black)")
-    ax.legend(loc="best", fontsize="small", ncol=2)
+    # outside the axes: the curves fill the whole tank width
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     return fig
 
 
@@ -138,10 +138,9 @@ def _viridis(n: int) -> list:
 
 def _wrench(result: Result, show: bool) -> Figure:
     """(c) force (fx, fz) and moment (my) of the liquid on the tank, in the tank frame."""
-    fig, axes = _figure(show, rows=3)
-    fig.set_size_inches(8.0, 7.0)
+    fig, axes = _figure(show, rows=3, height=7.0)
     parts = [(0, "fx (N)", "C0"), (2, "fz (N)", "C1"), (4, "my (N m)", "C2")]
-    for ax, (col, label, colour) in zip(axes, parts):
+    for ax, (col, label, colour) in zip(axes, parts, strict=True):
         ax.plot(result.t, result.wrench[:, col], color=colour)
         ax.set_ylabel(label)
     axes[0].set_title("Liquid's force and moment on the tank (tank frame, about its origin)")
@@ -151,14 +150,14 @@ def _wrench(result: Result, show: bool) -> Figure:
 
 def _energy(result: Result, show: bool) -> Figure:
     """(d) liquid kinetic, potential and total energy, and the relative volume drift."""
-    fig, (ax_e, ax_v) = _figure(show, rows=2)
-    fig.set_size_inches(8.0, 6.0)
+    fig, (ax_e, ax_v) = _figure(show, rows=2, height=6.0)
     kinetic, potential = result.energy[:, 2], result.energy[:, 3]
     ax_e.plot(result.t, kinetic, label="liquid kinetic")
     ax_e.plot(result.t, potential, label="liquid potential")
     ax_e.plot(result.t, kinetic + potential, "k", lw=1.2, label="liquid total")
     ax_e.set(ylabel="energy (J)",
-             title="Liquid energy (potential relative to the still liquid at the origin)")
+             title="Liquid energy (kinetic: absolute velocity; potential: relative to the "
+                   "still liquid at the origin)")
     ax_e.legend(loc="best", fontsize="small")
     v0 = result.volume[0]
     ax_v.plot(result.t, 1e6 * (result.volume - v0) / v0, color="C3")

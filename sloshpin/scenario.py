@@ -29,47 +29,47 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 
 _REQUIRED = object()  # marks a key without a default
 
-# What each key holds, quoted in error messages: units and allowed range.
+# Units and allowed range of each key, quoted in error messages (the type is said there).
 KEYS: dict[str, dict[str, str]] = {
     "tank": {
-        "width": "number, m, > 0 (inner width b along x, the slosh direction)",
-        "height": "number, m, > 0 (inner height up to the lid)",
-        "depth": "number, m, > 0 (inner depth E along y)",
-        "fill": "number, m, 0 < fill < height (still-liquid depth h)",
+        "width": "m, > 0 (inner width b along x, the slosh direction)",
+        "height": "m, > 0 (inner height up to the lid)",
+        "depth": "m, > 0 (inner depth E along y)",
+        "fill": "m, 0 < fill < height (still-liquid depth h)",
     },
     "liquid": {
-        "density": "number, kg/m^3, > 0 (default 1000)",
-        "damping": "number, first-mode damping ratio in [0, 1] (default 0)",
+        "density": "kg/m^3, > 0 (default 1000)",
+        "damping": "first-mode damping ratio in [0, 1] (default 0)",
     },
     "motion": {
         "type": "one of none, sway, heave, pitch, table, sum (default none)",
-        "amplitude": "number, m for sway and heave, rad for pitch",
-        "period": "number, s, > 0",
-        "phase": "number, rad (default 0)",
-        "file": "string, CSV t,x,z,theta, relative to the scenario file",
-        "clamped": "true or false: the table starts and ends at rest (default false)",
-        "components": "list of [[motion.components]] tables (sway, heave, pitch, table)",
+        "amplitude": "m for sway and heave, rad for pitch",
+        "period": "s, > 0",
+        "phase": "rad (default 0)",
+        "file": "CSV t,x,z,theta, relative to the scenario file",
+        "clamped": "the table starts and ends at rest (default false)",
+        "components": "[[motion.components]] tables (sway, heave, pitch, table)",
     },
     "initial": {
         "surface": "one of flat, level, mode1, mode (default flat)",
-        "surface_amplitude": "number, m, elevation at the left wall for mode1 / mode (default 0)",
-        "mode": "integer >= 1, the mode number for surface = mode (default 1)",
+        "surface_amplitude": "m, elevation at the left wall for mode1 / mode (default 0)",
+        "mode": ">= 1, the mode number for surface = mode (default 1)",
         "velocity": "one of with-tank, rest (default with-tank)",
     },
     "simulation": {
-        "duration": "number, s, > 0 (default 10)",
-        "dt": "number, s, > 0 (default: first sloshing period / 100)",
+        "duration": "s, > 0 (default 10)",
+        "dt": "s, > 0 (default: first sloshing period / 100)",
         "method": f"one of {', '.join(METHODS)} (default rk4)",
-        "tolerance": "number in (0, 0.1], relative tolerance of adaptive methods (default 1e-6)",
-        "elements": "integer in [8, 2000], free-surface elements (default 40)",
-        "gravity": "number, m/s^2, > 0 (default 9.81)",
-        "smoothing_every": "integer >= 0, steps between smoothing passes, 0 = off (default 10)",
-        "max_slope": "number > 0, stop when |dxi/dx| exceeds it (default 5)",
+        "tolerance": "in (0, 0.1], relative tolerance of adaptive methods (default 1e-6)",
+        "elements": "in [8, 2000], free-surface elements (default 40)",
+        "gravity": "m/s^2, > 0 (default 9.81)",
+        "smoothing_every": ">= 0, steps between smoothing passes, 0 = off (default 10)",
+        "max_slope": "> 0, stop when |dxi/dx| exceeds it (default 5)",
     },
     "output": {
-        "probes": "list of numbers, m from the left wall, each in [0, tank.width] (default [])",
-        "sample_interval": "number, s, > 0 (default about 0.02)",
-        "plots": "true or false: write PNG plots from the CLI (default true)",
+        "probes": "m from the left wall, each in [0, tank.width] (default [])",
+        "sample_interval": "s, > 0 (default about 0.02)",
+        "plots": "write PNG plots from the CLI (default true)",
     },
 }
 
