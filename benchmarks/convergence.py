@@ -42,19 +42,20 @@ def study(tank, liquid, motion, duration, elements, dts, label):
     t1 = 2 * math.pi / tank.natural_frequency(1, G)
     print(f"\n== {label}: T_1 = {t1:.4f} s, duration {duration} s, probe 0.05 m from the "
           f"left wall")
-    print("-- refinement in elements (dt = T_1/200):")
+    print("-- refinement in elements (dt = T_1/200, smoothing every T_1/10):")
     runs = []
     for n in elements:
-        res, wall = run(tank, liquid, motion, duration, n, t1 / 200, None)
+        res, wall = run(tank, liquid, motion, duration, n, t1 / 200, None, 20)
         runs.append(res)
         print(f"   N = {n:4d}: status {res.status}, peak |eta| = "
               f"{np.abs(res.probe_elevation[:, 0] - tank.fill).max() * 1e3:.3f} mm, "
               f"wall {wall:.1f} s {res.message}")
     _errors(runs, elements, tank, "N")
-    print(f"-- refinement in time step (N = {elements[-2]}, smoothing every 10 steps):")
+    print(f"-- refinement in time step (N = {elements[-2]}, smoothing every T_1/10):")
     runs = []
     for k in dts:
-        res, wall = run(tank, liquid, motion, duration, elements[-2], t1 / k, t1 / k)
+        # smoothing every T_1/10 whatever the step, so that only dt changes
+        res, wall = run(tank, liquid, motion, duration, elements[-2], t1 / k, t1 / k, k // 10)
         runs.append(res)
         print(f"   dt = T_1/{k:<4d}: status {res.status}, wall {wall:.1f} s")
     _errors(runs, dts, tank, "1/dt")
@@ -108,7 +109,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="coarser levels, shorter runs")
     args = ap.parse_args()
     elements = (20, 40, 60) if args.quick else (20, 30, 40, 60, 80, 120)
-    dts = (25, 50, 100, 200, 400) if not args.quick else (25, 50, 100, 200)
+    dts = (20, 40, 80, 160, 320) if not args.quick else (20, 40, 80, 160)
     if args.case in ("all", "fig5"):
         tank, liquid, motion, duration = fig5_case(duration=6.0 if args.quick else 10.0)
         study(tank, liquid, motion, duration, elements, dts, "Fig. 5, A = 25 mm, T_p = 1.6 s")

@@ -61,8 +61,10 @@ class Simulation:
 
     Attributes:
         duration: simulated time, s (> 0).
-        dt: time step, s, for method "rk4"; None gives T_1 / 100 (T_1 the first sloshing
-            period). For the adaptive methods, the interval between smoothing passes.
+        dt: time step, s, for method "rk4"; None gives T_1 / 50 (T_1 the first sloshing
+            period: the Fig. 5 probe elevation is then within 0.2 % of its dt -> 0 limit,
+            benchmarks/convergence.py). For the adaptive methods, the interval between
+            smoothing passes and samples.
         method: "rk4" (classical fixed-step Runge-Kutta) or a scipy ``solve_ivp`` method:
             "RK45", "DOP853" (explicit), "Radau", "BDF", "LSODA" (implicit / stiff).
         tolerance: relative tolerance of the adaptive methods (absolute: tolerance times the
@@ -79,7 +81,7 @@ class Simulation:
     tolerance: float = 1e-6
     elements: int = 40
     gravity: float = 9.81
-    smoothing_every: int = 10
+    smoothing_every: int = 5
     max_slope: float = 5.0
 
     def __post_init__(self) -> None:
@@ -101,10 +103,10 @@ class Simulation:
                            check_positive("simulation.max_slope", self.max_slope))
 
     def time_step(self, tank: Tank) -> float:
-        """dt, or T_1 / 100 by default, s."""
+        """dt, or T_1 / 50 by default, s."""
         if self.dt is not None:
             return self.dt
-        return 2.0 * math.pi / tank.natural_frequency(1, self.gravity) / 100.0
+        return 2.0 * math.pi / tank.natural_frequency(1, self.gravity) / 50.0
 
 
 @dataclass(frozen=True)
