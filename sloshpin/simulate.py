@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -286,6 +286,12 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
             "rayleigh_mu": model.mu,
             "first_mode_period": 2 * math.pi / tank.natural_frequency(1, sim.gravity),
             "warnings": [message] if message else [],
+            "parameters": {
+                "tank": asdict(tank), "liquid": asdict(liquid), "motion": repr(motion),
+                "initial": asdict(initial), "simulation": asdict(sim), "output": asdict(output),
+                "elements": {"surface": sim.elements, "wall": model.mesh.n_wall,
+                             "bottom": model.mesh.n_bottom},
+            },
         })
 
 
