@@ -42,7 +42,7 @@ KEYS: dict[str, dict[str, str]] = {
         "damping": "first-mode damping ratio in [0, 1] (default 0)",
     },
     "motion": {
-        "type": "one of none, sway, heave, pitch, table, sum (default none)",
+        "type": "one of none, sway, heave, pitch, table, sum",
         "amplitude": "m for sway and heave, rad for pitch",
         "period": "s, > 0",
         "phase": "rad (default 0)",
@@ -84,16 +84,12 @@ _MOTION_KEYS = {
 }
 _COMPONENT_TYPES = ("sway", "heave", "pitch", "table")
 
-# Tables and keys of the design that later issues implement: refused with a clear reason.
+# Tables of the design that later issues implement: refused with a clear reason.
 _NOT_YET = {
     "structure": "coupled runs (a structure carrying the tank, [structure]) are not available "
                  "yet in this version of sloshpin; prescribe the tank's motion with [motion]",
     "controller": "controllers ([controller]) belong to coupled runs, which are not available "
                   "yet in this version of sloshpin; prescribe the tank's motion with [motion]",
-}
-_NOT_YET_KEYS = {
-    "output.html": "the HTML animation export (output.html) is not available yet in this "
-                   "version of sloshpin",
 }
 
 
@@ -329,9 +325,9 @@ def _simulation(t: dict) -> Simulation:
 
 
 def _output(t: dict, tank: Tank) -> Output:
-    for key, reason in _NOT_YET_KEYS.items():
-        if key.split(".", 1)[1] in t:
-            raise InputError(reason)
+    if "html" in t:  # in the design, for a later issue
+        raise InputError("the HTML animation export (output.html) is not available yet in "
+                         "this version of sloshpin")
     _check_keys(t, KEYS["output"], "output")
     probes = t.get("probes", [])
     if not isinstance(probes, list) or not all(_is_number(p) for p in probes):
