@@ -142,7 +142,10 @@ class MixedProblem:
     def __init__(self, infl: Influence, dirichlet_points: np.ndarray, dirichlet_slots: np.ndarray,
                  neumann_slots: np.ndarray, free_points: np.ndarray):
         self.infl = infl
-        self.dp, self.ds, self.ns = dirichlet_points, dirichlet_slots, neumann_slots
+        self.ds = dirichlet_slots
+        # the right-hand side's operators, taken once for the several solves of a stage
+        self._g_n = infl.g[:, neumann_slots]
+        self._k_d = infl.k[:, dirichlet_points]
         a = np.hstack([-infl.g[:, dirichlet_slots], infl.k[:, free_points]])
         self.lu = lu_factor(a, check_finite=False)
 
@@ -157,7 +160,7 @@ class MixedProblem:
             (q_d, phi_f): q at the Dirichlet slots, shape (D[, C]), and phi at the free
             points, shape (M - D[, C]).
         """
-        rhs = self.infl.g[:, self.ns] @ q_n - self.infl.k[:, self.dp] @ phi_d
+        rhs = self._g_n @ q_n - self._k_d @ phi_d
         x = lu_solve(self.lu, rhs, check_finite=False)
         nd = self.ds.size
         return x[:nd], x[nd:]
