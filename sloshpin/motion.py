@@ -32,6 +32,11 @@ class Motion:
         return MotionSum((self, other))
 
     @property
+    def start_time(self) -> float:
+        """First time at which the motion is defined, s (-inf for analytic motions)."""
+        return -math.inf
+
+    @property
     def end_time(self) -> float:
         """Last time at which the motion is defined, s (inf for analytic motions)."""
         return math.inf
@@ -69,7 +74,11 @@ class Harmonic(Motion):
             raise InputError(f"motion.type must be one of {sorted(_AXES)}, got {self.axis!r}")
         object.__setattr__(self, "period", check_positive("motion.period", self.period))
         for key in ("amplitude", "phase"):
-            v = float(getattr(self, key))
+            try:
+                v = float(getattr(self, key))
+            except (TypeError, ValueError):
+                raise InputError(f"motion.{key} must be a finite number, "
+                                 f"got {getattr(self, key)!r}") from None
             if not math.isfinite(v):
                 raise InputError(f"motion.{key} must be a finite number, got {v!r}")
             object.__setattr__(self, key, v)
@@ -121,6 +130,10 @@ class MotionSum(Motion):
         return MotionSum((*self.terms, other))
 
     @property
+    def start_time(self) -> float:
+        return max((m.start_time for m in self.terms), default=-math.inf)
+
+    @property
     def end_time(self) -> float:
         return min((m.end_time for m in self.terms), default=math.inf)
 
@@ -165,6 +178,8 @@ class TableMotion(Motion):
                 lines = [ln.split("#", 1)[0].strip() for ln in f]
         except OSError as e:
             raise InputError(f"{key}: cannot read the table: {e.strerror}") from None
+        except UnicodeDecodeError:
+            raise InputError(f"{key}: cannot read the table: it is not UTF-8 text") from None
         lines = [ln for ln in lines if ln]
         if not lines:
             raise InputError(f"{key}: the table is empty")
@@ -184,9 +199,16 @@ class TableMotion(Motion):
         return cls(data[:, 0], data[:, 1:], clamped=clamped, source=key)
 
     def kinematics(self, t):
-        tc = min(max(t, self.t0), self.t1)
         s = self._spline
-        return s(tc), s(tc, 1), s(tc, 2)
+        if t < self.t0 or t > self.t1:
+            # outside the table the tank holds its end pose, at rest
+            z = np.zeros(3)
+            return s(min(max(t, self.t0), self.t1)), z, z.copy()
+        return s(t), s(t, 1), s(t, 2)
+
+    @property
+    def start_time(self) -> float:
+        return self.t0
 
     @property
     def end_time(self) -> float:

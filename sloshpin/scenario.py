@@ -268,14 +268,8 @@ def _table_motion(t: dict, folder: Path, where: str) -> tuple[Motion, dict]:
     file = Path(name).expanduser()
     if not file.is_absolute():
         file = folder / file
-    try:
-        table = TableMotion.from_csv(file, clamped=clamped)
-    except UnicodeDecodeError:
-        # from_csv reports OSError only; a binary file fails while decoding
-        raise InputError(f"{where}.file ({file}): cannot read the table: it is not "
-                         f"UTF-8 text") from None
+    table = TableMotion.from_csv(file, clamped=clamped)
     if table.t0 > 0.0:
-        # before its first row the spline would be held at its end values, velocity included
         raise InputError(f"{where}.file ({file}): the table must start at t <= 0 s (runs "
                          f"start at t = 0), its first row is at t = {table.t0} s")
     return table, {"type": "table", "file": str(file.resolve()), "clamped": clamped}

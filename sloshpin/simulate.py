@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
+from threadpoolctl import threadpool_limits
 
 from .liquid.model import Discretisation, Kinematics, PotentialFlowLiquid, acceleration_in_tank
 from .motion import Motion, Still
@@ -42,8 +43,8 @@ class Initial:
 
     def __post_init__(self) -> None:
         if self.surface not in ("flat", "level", "mode1", "mode"):
-            raise InputError(f"initial.surface must be one of 'flat', 'level', 'mode1', "
-                             f"got {self.surface!r}")
+            raise InputError(f"initial.surface must be one of 'flat', 'level', 'mode1' (or "
+                             f"'mode' with initial.mode = n), got {self.surface!r}")
         if self.velocity not in ("with-tank", "rest"):
             raise InputError(f"initial.velocity must be 'with-tank' or 'rest', "
                              f"got {self.velocity!r}")
@@ -51,7 +52,7 @@ class Initial:
         if not math.isfinite(a):
             raise InputError(f"initial.surface_amplitude must be a finite number (m), got {a}")
         object.__setattr__(self, "surface_amplitude", a)
-        if not isinstance(self.mode, int) or self.mode < 1:
+        if not isinstance(self.mode, int) or isinstance(self.mode, bool) or self.mode < 1:
             raise InputError(f"initial.mode must be an integer >= 1, got {self.mode!r}")
 
 
@@ -96,7 +97,8 @@ class Simulation:
                                        lo_open=True))
         object.__setattr__(self, "gravity", check_positive("simulation.gravity", self.gravity))
         Discretisation(elements=self.elements)  # validates
-        if not isinstance(self.smoothing_every, int) or self.smoothing_every < 0:
+        if (not isinstance(self.smoothing_every, int) or isinstance(self.smoothing_every, bool)
+                or self.smoothing_every < 0):
             raise InputError(f"simulation.smoothing_every must be an integer >= 0 (0: off), "
                              f"got {self.smoothing_every!r}")
         object.__setattr__(self, "max_slope",
@@ -203,6 +205,9 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
     output = output or Output()
     for p in output.probes:
         check_range("output.probes", p, 0.0, tank.width)
+    if motion.start_time > 1e-12:
+        raise InputError(f"the motion table starts at t = {motion.start_time} s: it must start "
+                         f"at t <= 0")
     if sim.duration > motion.end_time + 1e-12:
         raise InputError(f"simulation.duration = {sim.duration} s runs past the end of the "
                          f"motion table at t = {motion.end_time} s")
@@ -226,13 +231,46 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
               if probe_x.size else np.zeros((0, model.x.size)))
     rec = _Recorder(model, motion, probe_x, interp)
 
+    wall0 = time.perf_counter()
+    # The BEM matrices are small (~100 x 100): threaded BLAS only adds overhead there, and
+    # on a busy machine a great deal of it. Limited for this run only.
+    with threadpool_limits(limits=1, user_api="blas"):
+        status, message, t = _integrate(model, motion, sim, y, dt, n_steps, every, rec,
+                                        _progress(sim.duration, progress), callback)
+    wall = time.perf_counter() - wall0
+    t_end = rec.t[-1] if rec.t else 0.0
+    return Result.from_rows(
+        t=np.array(rec.t), rows=rec.rows, probe_x=probe_x,
+        surface_x=model.x + 0.5 * tank.width,
+        summary={
+            "status": status,
+            "message": message,
+            "simulated_time": t_end,
+            "wall_time": wall,
+            "real_time_factor": t_end / wall if wall > 0 else math.inf,
+            "gravity": sim.gravity,
+            "time_step": dt,
+            "rayleigh_mu": model.mu,
+            "first_mode_period": 2 * math.pi / tank.natural_frequency(1, sim.gravity),
+            "warnings": [message] if message else [],
+            "parameters": {
+                "tank": asdict(tank), "liquid": asdict(liquid), "motion": repr(motion),
+                "initial": asdict(initial), "simulation": asdict(sim), "output": asdict(output),
+                "elements": {"surface": sim.elements, "wall": model.mesh.n_wall,
+                             "bottom": model.mesh.n_bottom},
+            },
+        })
+
+
+def _integrate(model, motion, sim, y, dt, n_steps, every, rec, bar, callback):
+    """Step from t = 0 to the end, recording samples; returns (status, message, t)."""
+
     def rhs(t, yy):
         pose, vel, _ = motion.kinematics(t)
         return model.evaluate(yy, Kinematics.from_pose(pose, vel)).rates
 
+    tank = model.tank
     status, message = "completed", ""
-    wall0 = time.perf_counter()
-    bar = _progress(sim.duration, progress)
     t = 0.0
     try:
         rec.record(0.0, y)
@@ -270,29 +308,7 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
     finally:
         if bar is not None:
             bar.close()
-    wall = time.perf_counter() - wall0
-    t_end = rec.t[-1] if rec.t else 0.0
-    return Result.from_rows(
-        t=np.array(rec.t), rows=rec.rows, probe_x=probe_x,
-        surface_x=model.x + 0.5 * tank.width,
-        summary={
-            "status": status,
-            "message": message,
-            "simulated_time": t_end,
-            "wall_time": wall,
-            "real_time_factor": t_end / wall if wall > 0 else math.inf,
-            "gravity": sim.gravity,
-            "time_step": dt,
-            "rayleigh_mu": model.mu,
-            "first_mode_period": 2 * math.pi / tank.natural_frequency(1, sim.gravity),
-            "warnings": [message] if message else [],
-            "parameters": {
-                "tank": asdict(tank), "liquid": asdict(liquid), "motion": repr(motion),
-                "initial": asdict(initial), "simulation": asdict(sim), "output": asdict(output),
-                "elements": {"surface": sim.elements, "wall": model.mesh.n_wall,
-                             "bottom": model.mesh.n_bottom},
-            },
-        })
+    return status, message, t
 
 
 def _check(model: PotentialFlowLiquid, y: np.ndarray, t: float, sim: Simulation) -> None:

@@ -1,10 +1,10 @@
 """Boundary mesh of the liquid in a rectangular tank, in the tank frame T.
 
 The liquid occupies -b/2 <= x <= b/2, 0 <= z <= xi(x). The free surface has N + 1 nodes at
-fixed x (Eulerian, paper eq. 34); each wall has ``n_wall`` elements spread evenly over its
-wetted height, the bottom ``n_bottom`` elements. Counter-clockwise traversal: bottom
-(left to right), right wall (up), free surface (right to left), left wall (down). Every corner
-is a double node.
+fixed x (Eulerian, paper eq. 34); each wall has ``n_wall`` elements over its wetted height,
+graded towards the free surface, the bottom ``n_bottom`` evenly spaced elements.
+Counter-clockwise traversal: bottom (left to right), right wall (up), free surface (right to
+left), left wall (down). Every corner is a double node.
 
 Points are numbered free surface first (left to right, as the state is), then the bottom
 (left to right), then the right wall's interior nodes (upwards), then the left wall's
@@ -72,7 +72,10 @@ class TankMesh:
         is_wall_elem = np.ones(elem_a.size, bool)
         is_wall_elem[np.isin(elem_a, ranges["surface"])] = False
         set_(self, "wall_elements", np.flatnonzero(is_wall_elem))
-        set_(self, "_frac", np.linspace(0.0, 1.0, nw + 1))
+        # wall nodes graded towards the free surface: spacing there is half the mean, where
+        # the corner singularity of the pressure problem sits (halves the S_x and J errors)
+        frac = np.linspace(0.0, 1.0, nw + 1)
+        set_(self, "_frac", frac + 0.5 * frac * (1.0 - frac))
         set_(self, "_xb", np.linspace(self.x[0], self.x[-1], nb + 1))
 
     @property

@@ -20,6 +20,7 @@ Omega x r = omega (z, -x) and the moment of a force f at r is z f_x - x f_z.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,7 +38,8 @@ class Discretisation:
     Attributes:
         elements: free-surface elements N (>= 8); the nodes are evenly spaced in x.
         wall_elements: elements on each side wall; None gives the free-surface spacing
-            over the still depth.
+            over the still depth, and at least 0.4 N (a shallow tank's impulsive mass needs
+            them: at h/b = 0.2, N = 40, m_0 is 0.81 % off with 8, 0.42 % with 16).
         bottom_elements: elements on the bottom; None gives N.
         compatibility: correct the free-surface flux so the net boundary flux is zero (eq. 40).
     """
@@ -133,7 +135,7 @@ class PotentialFlowLiquid:
         n = disc.elements
         self.x = np.linspace(-0.5 * b, 0.5 * b, n + 1)
         dx = b / n
-        nw = disc.wall_elements or max(2, int(round(h / dx)))
+        nw = disc.wall_elements or max(int(round(h / dx)), int(math.ceil(0.4 * n)))
         nb = disc.bottom_elements or n
         self.mesh = TankMesh(self.x, nw, nb)
         self.d_dx = derivative_matrix(self.x)
