@@ -16,7 +16,6 @@ import math
 import time
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 import sloshpin as sp
 
@@ -45,34 +44,36 @@ def study(tank, liquid, motion, duration, elements, dts, label):
     print("-- refinement in elements (dt = T_1/200, smoothing every T_1/10):")
     runs = []
     for n in elements:
-        res, wall = run(tank, liquid, motion, duration, n, t1 / 200, None, 20)
+        res, wall = run(tank, liquid, motion, duration, n, t1 / 200, t1 / 20, 20)
         runs.append(res)
         print(f"   N = {n:4d}: status {res.status}, peak |eta| = "
               f"{np.abs(res.probe_elevation[:, 0] - tank.fill).max() * 1e3:.3f} mm, "
               f"wall {wall:.1f} s {res.message}")
     _errors(runs, elements, tank, "N")
-    print(f"-- refinement in time step (N = {elements[-2]}, smoothing every T_1/10):")
+    # a whole number of T_1, so that every step size samples at the same times (T_1/20)
+    dur = t1 * max(1, round(duration / t1))
+    print(f"-- refinement in time step (N = {elements[-2]}, {dur:.3f} s, smoothing every T_1/10):")
     runs = []
     for k in dts:
         # smoothing every T_1/10 whatever the step, so that only dt changes
-        res, wall = run(tank, liquid, motion, duration, elements[-2], t1 / k, t1 / k, k // 10)
+        res, wall = run(tank, liquid, motion, dur, elements[-2], t1 / k, t1 / 20, k // 10)
         runs.append(res)
         print(f"   dt = T_1/{k:<4d}: status {res.status}, wall {wall:.1f} s")
     _errors(runs, dts, tank, "1/dt")
 
 
 def _errors(runs, levels, tank, name):
-    # compare on a common time grid: each run's samples (every step or 0.02 s) are
-    # interpolated by a cubic spline, whose error is far below the differences measured
-    t_end = min(r.t[-1] for r in runs)
-    tc = np.linspace(0.0, t_end, 4000)
-    curves = [CubicSpline(r.t, r.probe_elevation[:, 0] - tank.fill)(tc) for r in runs]
+    # every run of a study samples at the same times (checked), so they compare directly
+    n = min(r.t.size for r in runs)
+    for r in runs:
+        assert np.allclose(r.t[:n], runs[-1].t[:n], rtol=0, atol=1e-9), "sample times differ"
+    curves = [r.probe_elevation[:n, 0] - tank.fill for r in runs]
     peak = np.abs(curves[-1]).max()
     errs = []
     for c, lev in zip(curves[:-1], levels[:-1], strict=True):
         e = np.abs(c - curves[-1]).max() / peak
         errs.append(e)
-        print(f"   {name} = {lev}: max error vs finest = {100 * e:.3f} % of the peak")
+        print(f"   {name} = {lev}: max error vs finest = {100 * e:.4f} % of the peak")
     for i in range(len(errs) - 1):
         ratio = levels[i + 1] / levels[i]
         # error against the finest run: e_i ~ C lev_i^-p (finest run taken as exact)
