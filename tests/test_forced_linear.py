@@ -95,7 +95,7 @@ def test_probe_elevation_matches_linear_modal_solution(case):
     assert np.max(np.abs(eta)) > 1e-3
 
 
-def test_probe_whole_surface_sign_and_shape(case):
+def test_whole_surface_matches_linear_solution(case):
     # the whole surface, not only the probe: a sign error in the frame would show here
     axis, res, lin = case
     eta = lin.elevation(res.surface_x)
