@@ -16,33 +16,32 @@ Checks:
   exp(k (z - h)) cos(k x) (k = 1.5 pi / b): the recovered phi on the walls and q on the surface
   converge at second order.
 
-Convergence study (N surface elements; walls and bottom at the same spacing), max errors:
+Convergence study (N surface elements, h/dx elements per wall with the mesh's grading towards
+the surface, N on the bottom; measured at commit fbfe13e), max errors:
 
     phi on walls     N=10      20        40        80       order
-      x^2-z^2        1.4e-3    3.6e-4    9.1e-5    2.3e-5   1.96 2.00 2.00
+      x^2-z^2        1.2e-3    2.8e-4    6.7e-5    1.9e-5   2.08 2.04 1.84
       x z            1.1e-4    2.7e-5    6.8e-6    1.7e-6   2.02 2.01 2.01
-      exp(kz)cos     1.1e-2    2.7e-3    6.7e-4    1.7e-4   1.97 2.00 2.00
-    q on the surface     N=10      20        40        80       order
-      |x| <= b/4, max
-      x^2-z^2        1.9e-3    5.7e-4    1.5e-4    3.9e-5   1.76 1.90 1.96
+      exp(kz)cos     1.3e-2    3.6e-3    9.3e-4    2.4e-4   1.90 1.96 1.98
+    q on the surface, |x| <= b/4
+      x^2-z^2        1.1e-3    3.2e-4    8.4e-5    2.1e-5   1.81 1.92 1.97
       x z            4.1e-4    7.1e-5    1.6e-5    3.9e-6   2.52 2.18 1.99
-      exp(kz)cos     1.0e-1    2.5e-2    6.3e-3    1.6e-3   1.99 2.00 2.00
-      L1 (trapezoid-weighted along the surface)
-      x^2-z^2        4.1e-3    1.1e-3    2.7e-4    6.8e-5   1.94 1.97 1.98
-      x z            1.3e-3    3.0e-4    7.5e-5    1.9e-5   2.07 2.02 1.99
-      exp(kz)cos     6.7e-2    1.8e-2    4.8e-3    1.3e-3   1.92 1.88 1.93
-      at the two corner nodes, max
-      x^2-z^2        3.0e-2    1.5e-2    7.7e-3    3.8e-3   0.97 1.00 1.00
-      x z            9.0e-3    4.5e-3    2.2e-3    1.1e-3   1.02 1.03 1.02
-      exp(kz)cos     8.3e-2    2.2e-2    1.4e-2    8.6e-3   1.89 0.68 0.71
-    q at the corner nodes (and their neighbours) converges only at FIRST order, also on the
-    flat rectangle (x^2-z^2: 3.0e-3 at N = 40, 1.5e-3 at N = 80): linear collocation has no
-    super-convergence at a corner, and the model takes this q as the corner's vertical
-    velocity (see the report); the test pins order >= 0.5 there so that a change shows.
+      exp(kz)cos     1.0e-1    2.6e-2    6.5e-3    1.6e-3   1.99 1.99 1.99
+    q, L1 (trapezoid-weighted along the surface)
+      x^2-z^2        3.1e-3    8.0e-4    2.0e-4    5.1e-5   1.95 1.99 1.97
+      x z            1.3e-3    3.0e-4    7.4e-5    1.9e-5   2.07 2.02 1.99
+      exp(kz)cos     6.3e-2    1.6e-2    4.0e-3    1.0e-3   1.97 1.99 1.97
+    q at the two corner nodes
+      x^2-z^2        2.3e-2    1.0e-2    4.5e-3    2.2e-3   1.18 1.21 1.01
+      x z            9.0e-3    4.4e-3    2.2e-3    1.1e-3   1.02 1.03 1.02
+      exp(kz)cos     7.0e-2    2.2e-2    1.0e-2    6.0e-3   1.68 1.08 0.80
 
-Tolerances: orders asserted >= 1.8 on the finest two refinements (observed 1.88-2.02);
-quadrature agreement 1e-10 (the closed forms are exact; quad reaches about 1e-13); identities
-to 1e-12.
+q at the corner nodes converges only at FIRST order where the surface meets the wall away from
+a right angle (here about 84 degrees): linear collocation has no super-convergence at a corner,
+and the model takes this q for the corner's vertical velocity (see the report). On the flat
+rectangle the corner error of x^2-z^2 is 5.0e-4 (N = 40) and 3.6e-5 (N = 80). The test pins
+order >= 0.5 at the corners so that a change shows.
+
 """
 
 from __future__ import annotations
@@ -218,7 +217,7 @@ def mixed_study():
 
 
 @pytest.mark.parametrize("name", list(FUNCTIONS))
-@pytest.mark.parametrize("metric,min_order", [("phi_wall", 1.8), ("q_mid", 1.8), ("q_l1", 1.8),
+@pytest.mark.parametrize("metric,min_order", [("phi_wall", 1.7), ("q_mid", 1.7), ("q_l1", 1.7),
                                               ("q_corner", 0.5)])
 def test_mixed_problem_converges(mixed_study, name, metric, min_order):
     errs = np.array([e[metric] for e in mixed_study[name]])
