@@ -180,8 +180,8 @@ def impulsive_moments_by_series(b: float, h: float, n_max: int = 4001) -> tuple[
 
 # ------------------------------------------------------------------ forced response
 def harmonic_modal_response(c: np.ndarray, omega_n: np.ndarray, mu: float, big_omega: float,
-                            t: np.ndarray):
-    """Solution of e'' + mu e' + omega_n^2 e = c sin(Omega t), e(0) = e'(0) = 0.
+                            t: np.ndarray, e_dot0=0.0):
+    """Solution of e'' + mu e' + omega_n^2 e = c sin(Omega t), e(0) = 0, e'(0) = e_dot0.
 
     Exact (particular plus homogeneous), vectorised over modes: returns (e, e_dot), each of
     shape (len(t), len(c)).
@@ -196,7 +196,7 @@ def harmonic_modal_response(c: np.ndarray, omega_n: np.ndarray, mu: float, big_o
     ed_p0 = np.real(big_omega * z)
     wd = np.sqrt(w**2 - 0.25 * mu**2)
     c1 = -e_p0
-    c2 = (-ed_p0 + 0.5 * mu * c1) / wd
+    c2 = (np.asarray(e_dot0, float)[None] - ed_p0 + 0.5 * mu * c1) / wd
     env = np.exp(-0.5 * mu * t)
     cs, sn = np.cos(wd * t), np.sin(wd * t)
     e_h = env * (c1 * cs + c2 * sn)
@@ -236,12 +236,18 @@ class LinearResponse:
 
 def prescribed_harmonic(b: float, h: float, depth: float, rho: float, g: float,
                         damping: float, axis: str, amplitude: float, period: float,
-                        t: np.ndarray, n_max: int = 401) -> LinearResponse:
+                        t: np.ndarray, n_max: int = 401,
+                        velocity: str = "with-tank") -> LinearResponse:
     """Linear response to sloshpin's ``sway`` or ``pitch`` (about the tank origin).
 
     Motion q(t) = amplitude sin(2 pi t / period) in sloshpin's convention: sway moves the tank
     origin along world x (m); pitch rotates the tank about its origin, theta_code = q (rad).
-    Initial condition: flat surface, liquid moving with the tank (e_n = e_n' = 0).
+    Initial condition: flat surface (e_n = 0); ``velocity`` "with-tank": no motion relative
+    to the tank (e_n' = 0); "rest": the liquid at absolute rest (Phi = 0 on the surface) while
+    the tank already moves with U_O = the x-velocity of O and theta' (CCW). With
+    Phi = U_O x + theta' Psi + sum a_n sin(k x) C(y), Psi = -x y + Psi2 (see
+    ``impulsive_moments_by_series``), Phi(x, 0) = 0 gives a_n = X_n (2 theta' / (k sinh(k h))
+    - U_O), and e_n' = k T a_n - 2 theta' X_n (the relative vertical velocity of the surface).
     Damping: modified Rayleigh, mu = damping * 2 omega_1, the same for every mode.
     """
     cf = coefficients(b, h, g, n_max)
@@ -259,7 +265,17 @@ def prescribed_harmonic(b: float, h: float, depth: float, rho: float, g: float,
     else:
         raise ValueError(axis)
     c = -(cf.omega**2 / g) * (ga * cf.X + ta * cf.P)
-    e, _ = harmonic_modal_response(c, cf.omega, mu, w, t)
+    if velocity == "with-tank":
+        e_dot0 = np.zeros(cf.n.size)
+    elif velocity == "rest":
+        rate = amplitude * w  # d/dt of the motion at t = 0
+        u_o, th_dot = (rate, 0.0) if axis == "sway" else (h * rate, -rate)
+        inv_ksh = 1.0 / (cf.k * np.sinh(np.minimum(cf.k * h, 700.0)))
+        a_n = cf.X * (2.0 * th_dot * inv_ksh - u_o)
+        e_dot0 = cf.k * cf.T * a_n - 2.0 * th_dot * cf.X
+    else:
+        raise ValueError(velocity)
+    e, _ = harmonic_modal_response(c, cf.omega, mu, w, t, e_dot0)
     mm = mechanical_model(b, h, depth, rho)
     rho_e = rho * depth
     big_f = -mm.m_0 * ga * sn - mm.S_x * ta * sn + rho_e * e @ cf.Fe

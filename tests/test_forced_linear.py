@@ -1,7 +1,8 @@
 """Small-amplitude prescribed motion against the linear modal solution (PHYSICS.md section 2).
 
 Fig. 5 tank (b = 1, h = 0.5, E = 1, rho = 1000, g = 9.8, damping 0.05, so mu = 0.1 omega_1),
-flat surface, liquid moving with the tank at t = 0 (so e_n = e_n' = 0), default numerics
+flat surface, liquid moving with the tank at t = 0 (so e_n = e_n' = 0; the "rest" start
+below too), default numerics
 (elements 40, dt = T_1/100, smoothing every 10 steps), 6 s.
 
 * sway x(t) = A sin(2 pi t / T_p), A = 1 mm, T_p = 1.6 s;
@@ -35,8 +36,27 @@ amplitude (second-order terms). Sway elevation error against A and N:
 so the amplitude-independent (discretisation) part is about 0.15 % at N = 40 and halves or
 better at N = 80. dt = T_1/200 instead of T_1/100: 0.56 % (no change); smoothing off instead
 of every 10 steps: 0.53 % (no change). The loads converge at 2nd order.
-Tolerances: elevation 3 % of the peak (the issue's criterion; margin 5.7 at N = 40), loads 1 %
-of the peak (margin 10).
+
+The same with the liquid at absolute rest at t = 0 (``velocity = "rest"``: an impulsive start,
+e_n'(0) = k_n T_n a_n - 2 theta' X_n from Phi = 0 on the surface, see ``linear_theory``; it
+differs from the with-tank start by 39 % (sway) and 9.5 % (pitch) of the peak):
+
+    rest start        N=20     N=40     N=80
+      sway elevation  4.3 %    1.54 %   0.93 %
+      sway f_x        1.06 %   0.28 %   0.10 %
+      pitch elevation 3.2 %    1.23 %   0.70 %
+      pitch f_x       0.68 %   0.18 %   0.06 %
+
+Slower than the with-tank start because the impulsive start excites every mode
+(e_n'(0) ~ 1/n) and is singular at the walls (the whole surface, walls included, is off by
+3.1 % at N = 40 just after the start, so only the probe and the loads are checked there).
+
+Tolerances: elevation 3 % of the peak (the issue's criterion; margin 5.7 at N = 40 with-tank,
+about 2 for the rest start), loads 1 % of the peak (margin 10, and 3.5 for the rest start).
+
+Static tilt (a tank held at theta = 0.1 and -0.25 rad with a level surface): exact
+hydrostatic equilibrium, so the surface stays put (1e-10 m) and the wrench is the weight in
+tank axes, with the moment of the weight at the trapezoid's centroid (1e-9 relative).
 
 Heave z(t) = A sin(2 pi t / T), A = 1 cm, T = 1 s: a flat surface stays flat and moves with
 the tank exactly, and the pressure is hydrostatic in the effective gravity g + a_z, so
@@ -53,29 +73,44 @@ import pytest
 from conftest import G
 from scipy.integrate import solve_ivp
 
-from sloshpin import Initial, Liquid, Output, Simulation, Tank, heave, pitch, run_prescribed, sway
+from sloshpin import (
+    Initial,
+    Liquid,
+    Output,
+    Simulation,
+    Still,
+    Tank,
+    heave,
+    pitch,
+    run_prescribed,
+    sway,
+)
 
 B, H, E, RHO, DAMPING, TP = 1.0, 0.5, 1.0, 1000.0, 0.05, 1.6
 PROBE = 0.05
 TANK = Tank(width=B, height=1.0, depth=E, fill=H)
 
 
-def forced(axis, amplitude, elements=40, duration=6.0):
+def forced(axis, amplitude, velocity="with-tank", elements=40, duration=6.0):
     motion = sway(amplitude, TP) if axis == "sway" else pitch(amplitude, TP)
     res = run_prescribed(TANK, Liquid(density=RHO, damping=DAMPING), motion,
-                         Initial(surface="flat", velocity="with-tank"),
+                         Initial(surface="flat", velocity=velocity),
                          Simulation(duration=duration, elements=elements, gravity=G),
                          Output(probes=(PROBE,), sample_interval=0.02), progress=False)
     assert res.status == "completed", res.message
-    lin = lt.prescribed_harmonic(B, H, E, RHO, G, DAMPING, axis, amplitude, TP, res.t)
+    lin = lt.prescribed_harmonic(B, H, E, RHO, G, DAMPING, axis, amplitude, TP, res.t,
+                                 velocity=velocity)
     return res, lin
 
 
-@pytest.fixture(scope="module", params=[("sway", 1e-3), ("pitch", 2e-3)], ids=["sway", "pitch"])
+@pytest.fixture(scope="module",
+                params=[("sway", 1e-3, "with-tank"), ("pitch", 2e-3, "with-tank"),
+                        ("sway", 1e-3, "rest"), ("pitch", 2e-3, "rest")],
+                ids=["sway", "pitch", "sway-rest", "pitch-rest"])
 def case(request):
-    axis, amplitude = request.param
-    res, lin = forced(axis, amplitude)
-    return axis, res, lin
+    axis, amplitude, velocity = request.param
+    res, lin = forced(axis, amplitude, velocity)
+    return f"{axis} ({velocity})", res, lin
 
 
 def rel_max(a, b):
@@ -98,6 +133,9 @@ def test_probe_elevation_matches_linear_modal_solution(case):
 def test_whole_surface_matches_linear_solution(case):
     # the whole surface, not only the probe: a sign error in the frame would show here
     axis, res, lin = case
+    if "rest" in axis:
+        pytest.skip("impulsive start: the linear surface velocity is singular at the walls "
+                    "(e_n'(0) ~ 1/n); the probe and the loads are checked instead")
     eta = lin.elevation(res.surface_x)
     err = rel_max(res.surface_elevation - H, eta)
     assert err < 0.03, f"{axis}: surface differs from linear theory by {err:.2%} of the peak"
@@ -157,3 +195,32 @@ def test_heave_keeps_surface_flat_and_force_hydrostatic():
     others = np.max(np.abs(res.wrench[:, [0, 4]]))
     assert others < 1e-9 * RHO * B * H * E * G, f"f_x, m_y should vanish: {others:.1e}"
     np.testing.assert_allclose(res.tank_pose[:, 1], amp * np.sin(w * res.t), atol=1e-15)
+
+
+@pytest.mark.parametrize("theta", [0.1, -0.25])
+def test_static_tilt_with_level_surface_is_at_rest(theta):
+    """A tank held tilted, surface level in the world: exact hydrostatic equilibrium.
+
+    The liquid's force on the tank is its weight, in tank axes m_l g (sin theta, -cos theta)
+    (up = (-sin theta, cos theta) for sloshpin's theta), and the moment about the origin is
+    that of the weight at the centroid of the trapezoid the liquid fills.
+    """
+    res = run_prescribed(TANK, Liquid(density=RHO, damping=DAMPING), Still((0.0, 0.0, theta)),
+                         Initial(surface="level"), Simulation(duration=0.5, gravity=G),
+                         Output(sample_interval=0.1), progress=False)
+    assert res.status == "completed", res.message
+    x = res.surface_x - 0.5 * B
+    xi0 = H + math.tan(theta) * x
+    np.testing.assert_allclose(res.surface_elevation[0], xi0, atol=1e-15)
+    drift = np.max(np.abs(res.surface_elevation - xi0))
+    assert drift < 1e-10, f"the level surface moved by {drift:.1e} m"
+    m_l = RHO * B * H * E
+    # centroid of the trapezoid under z = h + tan(theta) x
+    slope = math.tan(theta)
+    x_c = slope * B**3 / 12 / (B * H)
+    z_c = (H * H * B + slope**2 * B**3 / 12) / 2 / (B * H)
+    f_x, f_z = m_l * G * math.sin(theta), -m_l * G * math.cos(theta)
+    want = np.array([f_x, f_z, z_c * f_x - x_c * f_z])
+    got = res.wrench[:, [0, 2, 4]]
+    err = np.max(np.abs(got - want), axis=0) / (m_l * G * np.array([1, 1, B]))
+    assert np.all(err < 1e-9), f"wrench {got[0]} vs weight {want}: errors {err}"
