@@ -77,8 +77,9 @@ def test_period_matches_dispersion_relation(periods, hb, mode):
     err = period / exact - 1
     assert abs(err) < 5e-3, (f"h/b = {hb}, mode {mode}: period {period:.6f} s, exact "
                              f"{exact:.6f} s, error {err:+.3%} (limit 0.5 %)")
-    # linear, undamped: the amplitude neither grows nor decays
     amp0 = 1e-3 * hb * B
+    assert abs(a[0] / amp0 - 1) < 1e-9, "the mode-n start is +amplitude at the left wall"
+    # linear, undamped: the amplitude neither grows nor decays
     peak = np.max(np.abs(a[len(a) // 2:]))
     assert abs(peak / amp0 - 1) < 0.02, f"amplitude changed to {peak / amp0:.4f} of its start"
 
