@@ -4,19 +4,19 @@ Energy of the liquid: result.energy columns 2 (kinetic, (1/2) rho E loop-integra
 phi dphi/dn) and 3 (potential relative to the still liquid). Fig. 5 tank (b = 1, h = 0.5).
 
 1. Tank at rest, mode-1 start of amplitude 0.05 m (10 % of h: moderately nonlinear), five
-   periods. Relative energy error max |E - E_0| / E_0:
+   periods. Relative energy error max |E - E_0| / E_0 (measured at commit fbfe13e):
 
-       dt = T_1/100:  N = 20: 1.10e-4   N = 40: 2.90e-5   (order 1.9)
-       N = 40:        dt = T_1/100, /200, /400: 2.90e-5 (unchanged: the spatial error rules)
+       dt = T_1/100:  N = 20: 6.2e-5   N = 40: 1.5e-5   (order 2.1)
+       N = 40:        dt = T_1/100, /200, /400: 1.5e-5 (unchanged: the spatial error rules)
 
-   Issue criterion 0.5 %: margin 170 at N = 40. The time integration's share shows at
+   Issue criterion 0.5 %: margin 340 at N = 40. The time integration's share shows at
    coarse steps (N = 20), as the secular drift (mean of E over the last period minus over
    the first, / E_0):
 
-       dt = T_1/15: -6.0e-3   T_1/30: -2.0e-4   T_1/60: -1.2e-5    (orders 4.9, 4.1; RK4)
+       dt = T_1/15: -6.0e-3   T_1/30: -2.0e-4   T_1/60: -7.6e-6    (orders 4.9, 4.7; RK4)
 
    asserted: the drift falls by more than 8 per halving (order >= 3).
-   Volume: constant to 1e-15 relative (asserted 1e-12).
+   Volume: constant to 7e-16 relative (asserted 1e-12).
 
 2. Forced energy balance: sway A = 25 mm (the Fig. 5 amplitude), T_p = 1.6 s, and pitch
    0.02 rad about the tank origin, 3 s. The liquid's energy change equals the work of the
@@ -25,8 +25,8 @@ phi dphi/dn) and 3 (potential relative to the still liquid). Fig. 5 tank (b = 1,
    (power integrated by a cubic spline of the per-step samples; trapezoid adds an O(dt^2)
    quadrature error of 2e-4):
 
-       sway   N = 20: 6.3e-4   N = 40: 1.55e-4   (dt / 2: 1.55e-4)
-       pitch  N = 20: 3.7e-4   N = 40: 1.04e-4   (dt / 2: 1.04e-4)
+       sway   N = 20: 6.3e-4   N = 40: 1.6e-4   (dt / 2: 1.55e-4)
+       pitch  N = 20: 3.6e-4   N = 40: 1.0e-4   (dt / 2: 1.04e-4)
 
    asserted: below 1e-3 at N = 40, and falling with N at order >= 1.5.
 """
