@@ -16,14 +16,14 @@ The oracle sums the odd modes to n = 401 (changing it to 4001 moves the probe el
 3e-6 of its peak, the loads by 5e-7). Errors below are max over 6 s, relative to the peak of
 the linear signal (probe 0.05 m from the left wall; loads without the hydrostatic weight):
 
-    sway A = 1 mm     N=20     N=40     N=80
-      elevation       0.95 %   0.53 %   0.48 %
-      f_x             0.38 %   0.09 %   0.03 %
-      m_y             0.40 %   0.10 %   0.03 %
+    sway A = 1 mm     N=20     N=40     N=80      (measured at commit fbfe13e)
+      elevation       1.00 %   0.55 %   0.48 %
+      f_x             0.40 %   0.10 %   0.03 %
+      m_y             0.44 %   0.11 %   0.03 %
     pitch 0.002 rad
-      elevation       0.64 %   0.35 %   0.30 %
-      f_x             0.34 %   0.09 %   0.02 %
-      m_y             0.36 %   0.09 %   0.02 %
+      elevation       0.68 %   0.35 %   0.30 %
+      f_x             0.36 %   0.09 %   0.02 %
+      m_y             0.38 %   0.09 %   0.02 %
 
 The elevation difference that remains at N = 80 is physics, not numerics: it scales with the
 amplitude (second-order terms). Sway elevation error against A and N:
@@ -31,11 +31,11 @@ amplitude (second-order terms). Sway elevation error against A and N:
     A         N=40     N=80
     0.25 mm   0.24 %   0.14 %
     0.5 mm    0.34 %   0.25 %
-    1 mm      0.53 %   0.48 %
+    1 mm      0.55 %   0.48 %
 
 so the amplitude-independent (discretisation) part is about 0.15 % at N = 40 and halves or
 better at N = 80. dt = T_1/200 instead of T_1/100: 0.56 % (no change); smoothing off instead
-of every 10 steps: 0.53 % (no change). The loads converge at 2nd order.
+of every 10 steps: 0.55 % (no change). The loads converge at 2nd order.
 
 The same with the liquid at absolute rest at t = 0 (``velocity = "rest"``: an impulsive start,
 e_n'(0) = k_n T_n a_n - 2 theta' X_n from Phi = 0 on the surface, see ``linear_theory``; it
@@ -51,7 +51,7 @@ Slower than the with-tank start because the impulsive start excites every mode
 (e_n'(0) ~ 1/n) and is singular at the walls (the whole surface, walls included, is off by
 3.1 % at N = 40 just after the start, so only the probe and the loads are checked there).
 
-Tolerances: elevation 3 % of the peak (the issue's criterion; margin 5.7 at N = 40 with-tank,
+Tolerances: elevation 3 % of the peak (the issue's criterion; margin 5.5 at N = 40 with-tank,
 about 2 for the rest start), loads 1 % of the peak (margin 10, and 3.5 for the rest start).
 
 Static tilt (a tank held at theta = 0.1 and -0.25 rad with a level surface): exact

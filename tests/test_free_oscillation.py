@@ -9,15 +9,15 @@ Exact: omega_n^2 = g k_n tanh(k_n h), k_n = n pi / b (PHYSICS.md section 1).
 
 Convergence study (rk4, dt = T_1/100; relative period error T/T_exact - 1):
 
-    h/b    mode   N=20        N=40        N=80        order
-    0.5    1      -0.099 %    -0.025 %    -0.0061 %   2.00 2.01
-    0.5    3      -0.85 %     -0.22 %     -0.054 %    1.97 2.00
-    0.25   1      -0.14 %     -0.035 %    -0.0089 %   2.01 2.00
-    0.25   3      -0.88 %     -0.22 %     -0.056 %    1.98 2.00
+    h/b    mode   N=20        N=40        N=80        order    (measured at commit fbfe13e)
+    0.5    1      -0.109 %    -0.028 %    -0.0068 %   1.99 2.02
+    0.5    3      -0.87 %     -0.22 %     -0.055 %    1.96 2.02
+    0.25   1      -0.165 %    -0.042 %    -0.0104 %   1.98 2.01
+    0.25   3      -0.90 %     -0.23 %     -0.056 %    1.96 2.05
 
 The time step does not matter at this level (RK4 phase error ~ (omega dt)^4 / 120 ~ 1e-6 for
-mode 1). At the default N = 40 the worst error is 0.22 % (mode 3), so the issue's 0.5 % holds
-with a margin of 2.3; the test also asserts the observed 2nd-order convergence of the mode-3
+mode 1). At the default N = 40 the worst error is 0.23 % (mode 3), so the issue's 0.5 % holds
+with a margin of 2.2; the test also asserts the observed 2nd-order convergence of the mode-3
 period from N = 20 to 40 (order >= 1.7).
 
 Damping (damping = zeta = 0.05, so mu = 2 zeta omega_1 for every mode, decay rate mu / 2):
