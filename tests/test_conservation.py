@@ -18,8 +18,9 @@ phi dphi/dn) and 3 (potential relative to the still liquid). Fig. 5 tank (b = 1,
    asserted: the drift falls by more than 8 per halving (order >= 3).
    Volume: constant to 7e-16 relative (asserted 1e-12).
 
-2. Forced energy balance: sway A = 25 mm (the Fig. 5 amplitude), T_p = 1.6 s, and pitch
-   0.02 rad about the tank origin, 3 s. The liquid's energy change equals the work of the
+2. Forced energy balance: sway A = 25 mm (the Fig. 5 amplitude), T_p = 1.6 s, pitch
+   0.02 rad about the tank origin, and a sum of sway, pitch and heave (the rotating frame's
+   Omega x U terms), 3 s. The liquid's energy change equals the work of the
    tank on it, int -(f . U + m_y omega) dt with U the tank origin's velocity in tank axes
    (the power of the wall pressure on the moving walls). Residual max |dE - W| / max |dE|
    (power integrated by a cubic spline of the per-step samples; trapezoid adds an O(dt^2)
@@ -27,6 +28,7 @@ phi dphi/dn) and 3 (potential relative to the still liquid). Fig. 5 tank (b = 1,
 
        sway   N = 20: 6.3e-4   N = 40: 1.6e-4   (dt / 2: 1.55e-4)
        pitch  N = 20: 3.6e-4   N = 40: 1.0e-4   (dt / 2: 1.04e-4)
+       sum    N = 20: 6.5e-4   N = 40: 2.1e-4
 
    asserted: below 1e-3 at N = 40, and falling with N at order >= 1.5.
 """
@@ -41,7 +43,7 @@ import pytest
 from conftest import G
 from scipy.interpolate import CubicSpline
 
-from sloshpin import Initial, Liquid, Output, Simulation, Tank, pitch, run_prescribed, sway
+from sloshpin import Initial, Liquid, Output, Simulation, Tank, heave, pitch, run_prescribed, sway
 
 B, H = 1.0, 0.5
 TANK = Tank(width=B, height=1.0, depth=1.0, fill=H)
@@ -131,7 +133,11 @@ def balance_residual(motion, elements):
     return float(np.max(np.abs(de - work)) / np.max(np.abs(de))), float(np.max(np.abs(de)))
 
 
-@pytest.mark.parametrize("name,motion", [("sway", sway(0.025, 1.6)), ("pitch", pitch(0.02, 1.6))])
+@pytest.mark.parametrize("name,motion", [
+    ("sway", sway(0.025, 1.6)),
+    ("pitch", pitch(0.02, 1.6)),
+    ("sway+pitch+heave", sway(0.02, 1.6) + pitch(0.03, 1.3, 0.4) + heave(0.01, 0.9)),
+])
 def test_forced_energy_balance(name, motion):
     r40, de = balance_residual(motion, 40)
     assert r40 < 1e-3, (f"{name}: energy change and work of the tank differ by {r40:.2e} of "

@@ -24,7 +24,7 @@ Damping (damping = zeta = 0.05, so mu = 2 zeta omega_1 for every mode, decay rat
 fitting a e^{-s t} cos(w_d t + p) to the modal amplitude (mode 1 over four periods, mode 3
 over eight) gives s / (mu/2) = 0.99999 (mode 1, N = 20 and 40) and 1.00004 (mode 3, N = 20 and
 40): every mode decays at mu / 2, as modified Rayleigh damping should. w_d / sqrt(omega_n^2 -
-mu^2/4) - 1 = +0.099 % / +0.025 % (mode 1, N = 20 / 40), +0.86 % / +0.22 % (mode 3), the
+mu^2/4) - 1 = +0.11 % / +0.028 % (mode 1, N = 20 / 40), +0.88 % / +0.22 % (mode 3), the
 period errors above. Asserted: decay rate within 1 %, w_d within 0.3 % (mode 1) and 0.6 %
 (mode 3).
 """
