@@ -10,21 +10,16 @@ Usage: python benchmarks/speed.py [--elements N] [--duration S]
 
 from __future__ import annotations
 
-import os
+import argparse
+import math
+import time
 
-# one core: BLAS threads off before numpy loads (numba kernels are single-threaded)
-for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_v, "1")
+import numpy as np
+from scipy.linalg import lu_factor
+from threadpoolctl import threadpool_limits
 
-import argparse  # noqa: E402
-import math  # noqa: E402
-import time  # noqa: E402
-
-import numpy as np  # noqa: E402
-from scipy.linalg import lu_factor  # noqa: E402
-
-import sloshpin as sp  # noqa: E402
-from sloshpin.liquid.bem import MixedProblem, assemble  # noqa: E402
+import sloshpin as sp
+from sloshpin.liquid.bem import MixedProblem, assemble
 
 
 def best_time(fn, repeat: int = 200) -> float:
@@ -65,12 +60,15 @@ def main():
     infl = assemble(m.topology, slot_xy, point_xy)
     a = np.hstack([-infl.g[:, m.surface_slots], infl.k[:, m.free_points]])
 
+    # one core, as in a run (run_prescribed limits BLAS to one thread; numba is serial)
+    limit = threadpool_limits(limits=1, user_api="blas")
     t_lu = best_time(lambda: lu_factor(a, check_finite=False))
     t_asm = best_time(lambda: assemble(m.topology, slot_xy, point_xy))
     t_fac = best_time(lambda: MixedProblem(infl, np.arange(n), m.surface_slots, m.wall_slots,
                                            m.free_points))
     t_rhs = best_time(lambda: model.evaluate(y, kin))
     t_wr = best_time(lambda: model.evaluate(y, kin, wrench=True))
+    limit.restore_original_limits()
     steps = res.summary["time_step"]
     print(f"Fig. 5 case (A = 25 mm, T_p = 1.6 s), N = {args.elements} free-surface elements, "
           f"BEM matrix {a.shape[0]} x {a.shape[1]}, dt = {steps:.5f} s "
