@@ -65,6 +65,7 @@ f_z = -rho b h E (g + a_z) and f_x = m_y = 0 to round-off (observed 1e-12 relati
 
 from __future__ import annotations
 
+import functools
 import math
 
 import linear_theory as lt
@@ -91,6 +92,7 @@ PROBE = 0.05
 TANK = Tank(width=B, height=1.0, depth=E, fill=H)
 
 
+@functools.cache
 def forced(axis, amplitude, velocity="with-tank", elements=40, duration=6.0):
     motion = sway(amplitude, TP) if axis == "sway" else pitch(amplitude, TP)
     res = run_prescribed(TANK, Liquid(density=RHO, damping=DAMPING), motion,
@@ -130,12 +132,12 @@ def test_probe_elevation_matches_linear_modal_solution(case):
     assert np.max(np.abs(eta)) > 1e-3
 
 
-def test_whole_surface_matches_linear_solution(case):
+# Not for the impulsive ("rest") starts: there the linear surface velocity is singular at the
+# walls (e_n'(0) ~ 1/n), so the probe and the loads are checked instead.
+@pytest.mark.parametrize("axis,amplitude", [("sway", 1e-3), ("pitch", 2e-3)])
+def test_whole_surface_matches_linear_solution(axis, amplitude):
     # the whole surface, not only the probe: a sign error in the frame would show here
-    axis, res, lin = case
-    if "rest" in axis:
-        pytest.skip("impulsive start: the linear surface velocity is singular at the walls "
-                    "(e_n'(0) ~ 1/n); the probe and the loads are checked instead")
+    res, lin = forced(axis, amplitude)
     eta = lin.elevation(res.surface_x)
     err = rel_max(res.surface_elevation - H, eta)
     assert err < 0.03, f"{axis}: surface differs from linear theory by {err:.2%} of the peak"
