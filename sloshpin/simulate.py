@@ -142,23 +142,29 @@ class Breakdown(RuntimeError):
     """The run cannot go on: the message says when and why."""
 
 
-@dataclass
-class _Recorder:
-    model: PotentialFlowLiquid
-    motion: Motion
-    probe_x: np.ndarray
-    interp: np.ndarray
-    t: list = field(default_factory=list)
-    rows: dict = field(default_factory=dict)
+class _Prescribed:
+    """The liquid alone, the tank's motion prescribed: state [xi, Phi]."""
 
-    def record(self, t: float, y: np.ndarray) -> None:
+    def __init__(self, model: PotentialFlowLiquid, motion: Motion, interp: np.ndarray):
+        self.model, self.motion, self.interp = model, motion, interp
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        pose, vel, _ = self.motion.kinematics(t)
+        return self.model.evaluate(y, Kinematics.from_pose(pose, vel)).rates
+
+    def smooth(self, y: np.ndarray) -> np.ndarray:
+        return self.model.smooth(y)
+
+    def check(self, y: np.ndarray, t: float, sim: Simulation) -> None:
+        _check(self.model, y, t, sim)
+
+    def row(self, t: float, y: np.ndarray) -> dict:
         pose, vel, acc = self.motion.kinematics(t)
         kin = Kinematics.from_pose(pose, vel)
         ev = self.model.evaluate(y, kin, wrench=True)
-        a = acceleration_in_tank(pose, acc)
-        w = ev.w0 + ev.h @ a
+        w = ev.w0 + ev.h @ acceleration_in_tank(pose, acc)
         xi, _ = self.model.split(y)
-        values = {
+        return {
             "surface_elevation": xi.copy(),
             "probe_elevation": self.interp @ xi,
             "wrench": np.array([w[0], 0.0, w[1], 0.0, w[2], 0.0]),
@@ -166,6 +172,16 @@ class _Recorder:
             "volume": ev.volume,
             "tank_pose": np.asarray(pose, float).copy(),
         }
+
+
+@dataclass
+class _Recorder:
+    problem: object
+    t: list = field(default_factory=list)
+    rows: dict = field(default_factory=dict)
+
+    def record(self, t: float, y: np.ndarray) -> None:
+        values = self.problem.row(t, y)
         self.t.append(t)
         for k, v in values.items():
             self.rows.setdefault(k, []).append(v)
@@ -229,14 +245,15 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
     probe_x = np.asarray(output.probes, float)
     interp = (CubicSpline(model.x, np.eye(model.x.size), axis=0)(probe_x - 0.5 * tank.width)
               if probe_x.size else np.zeros((0, model.x.size)))
-    rec = _Recorder(model, motion, probe_x, interp)
+    rec = _Recorder(_Prescribed(model, motion, interp))
 
     wall0 = time.perf_counter()
     # The BEM matrices are small (~100 x 100): threaded BLAS only adds overhead there, and
     # on a busy machine a great deal of it. Limited for this run only.
     with threadpool_limits(limits=1, user_api="blas"):
-        status, message, t = _integrate(model, motion, sim, y, dt, n_steps, every, rec,
-                                        _progress(sim.duration, progress), callback)
+        status, message, t = _integrate(rec.problem, sim, y, dt, n_steps, every, rec,
+                                        _progress(sim.duration, progress), callback,
+                                        scale=tank.fill)
     wall = time.perf_counter() - wall0
     t_end = rec.t[-1] if rec.t else 0.0
     return Result.from_rows(
@@ -262,14 +279,13 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
         })
 
 
-def _integrate(model, motion, sim, y, dt, n_steps, every, rec, bar, callback):
-    """Step from t = 0 to the end, recording samples; returns (status, message, t)."""
+def _integrate(problem, sim, y, dt, n_steps, every, rec, bar, callback, scale=1.0):
+    """Step from t = 0 to the end, recording samples; returns (status, message, t).
 
-    def rhs(t, yy):
-        pose, vel, _ = motion.kinematics(t)
-        return model.evaluate(yy, Kinematics.from_pose(pose, vel)).rates
-
-    tank = model.tank
+    ``problem`` has rhs(t, y), smooth(y), check(y, t, sim) and row(t, y). ``scale`` is the
+    absolute tolerance's scale for the adaptive methods.
+    """
+    rhs = problem.rhs
     status, message = "completed", ""
     t = 0.0
     try:
@@ -283,7 +299,6 @@ def _integrate(model, motion, sim, y, dt, n_steps, every, rec, bar, callback):
                 k4 = rhs(t_prev + dt, y + dt * k3)
                 y_new = y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
             else:
-                scale = tank.fill
                 sol = solve_ivp(rhs, (t_prev, t_prev + dt), y, method=sim.method,
                                 rtol=sim.tolerance, atol=sim.tolerance * scale)
                 if not sol.success:
@@ -292,8 +307,8 @@ def _integrate(model, motion, sim, y, dt, n_steps, every, rec, bar, callback):
                 y_new = sol.y[:, -1]
             t = step * dt
             if sim.smoothing_every and step % sim.smoothing_every == 0:
-                y_new = model.smooth(y_new)
-            _check(model, y_new, t, sim)
+                y_new = problem.smooth(y_new)
+            problem.check(y_new, t, sim)
             y = y_new
             if callback is not None:
                 callback(t, y)

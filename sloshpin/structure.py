@@ -1,0 +1,302 @@
+"""The structure side: a URDF carrying the tank, through Pinocchio.
+
+``load(urdf)`` reads the robot with Pinocchio and the tank from the URDF extension element
+(DESIGN.md section 5)::
+
+    <robot name="..." xmlns:sloshpin="https://sloshpin.dev/urdf">
+      ...
+      <sloshpin:tank link="tank" width="1.0" height="1.0" depth="1.0" fill="0.5"
+                     density="1000" damping="0.05" xyz="0 0 0" rpy="0 0 0"/>
+    </robot>
+
+The named link's frame, offset by xyz/rpy, is the tank frame T (origin at the centre of the
+tank's inner bottom, x along the width, z up). The link carries the walls' inertia only: the
+liquid enters through the coupling.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .tank import InputError, Liquid, Tank, check_positive, check_range
+
+NAMESPACE = "https://sloshpin.dev/urdf"
+TANK_FRAME = "sloshpin_tank"
+
+
+def example_robot_data_dir() -> Path | None:
+    """The ``share`` folder of the installed example-robot-data, for package:// URIs."""
+    try:
+        dist = importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError:
+        return None
+    for f in dist.files or ():
+        if str(f).endswith("share/example-robot-data/package.xml"):
+            return Path(dist.locate_file(f)).parent.parent
+    return None
+
+
+@dataclass(frozen=True)
+class JointElements:
+    """Passive elements acting on one joint (generalised force on it).
+
+    Attributes:
+        stiffness: spring K, N/m or N m/rad, about ``rest``.
+        rest: spring rest position, m or rad.
+        damping: viscous C, N s/m or N m s/rad.
+        coulomb: constant Coulomb friction force or moment, N or N m.
+        pin_coefficient, pin_radius: the paper's pin friction (eq. 49): a friction moment
+            coefficient * radius (m) * supported weight (N), the weight of everything the
+            joint carries, liquid included.
+    """
+
+    stiffness: float = 0.0
+    rest: float = 0.0
+    damping: float = 0.0
+    coulomb: float = 0.0
+    pin_coefficient: float = 0.0
+    pin_radius: float = 0.0
+
+    def __post_init__(self) -> None:
+        for key in ("stiffness", "damping", "coulomb", "pin_coefficient", "pin_radius"):
+            object.__setattr__(self, key, check_range(f"joint.{key}", getattr(self, key),
+                                                      0.0, math.inf))
+        v = float(self.rest)
+        if not math.isfinite(v):
+            raise InputError(f"joint.rest must be a finite number, got {self.rest!r}")
+        object.__setattr__(self, "rest", v)
+
+    @property
+    def has_friction(self) -> bool:
+        return self.coulomb > 0.0 or (self.pin_coefficient > 0.0 and self.pin_radius > 0.0)
+
+
+@dataclass
+class System:
+    """A Pinocchio model carrying a tank.
+
+    Attributes:
+        model, data: Pinocchio model (with the added tank frame) and its data.
+        tank_frame: id of the frame T in ``model``.
+        tank, liquid: parameters (from the URDF element, possibly overridden).
+        urdf: the URDF file.
+        package_dirs: folders searched for package:// meshes.
+        joints: passive elements per joint name.
+    """
+
+    model: pin.Model
+    data: pin.Data
+    tank_frame: int
+    tank: Tank
+    liquid: Liquid
+    urdf: Path
+    package_dirs: list[Path] = field(default_factory=list)
+    joints: dict[str, JointElements] = field(default_factory=dict)
+
+    @property
+    def nq(self) -> int:
+        return self.model.nq
+
+    @property
+    def nv(self) -> int:
+        return self.model.nv
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Names of the joints with degrees of freedom, in the order of q."""
+        return [self.model.names[j] for j in range(1, self.model.njoints)
+                if self.model.joints[j].nv > 0]
+
+    def joint_index(self, name: str) -> int:
+        """Index in v of the (1-dof) joint ``name``; InputError if unknown."""
+        if not self.model.existJointName(name):
+            raise InputError(f"{self.urdf}: no joint named {name!r}; joints: "
+                             f"{', '.join(self.joint_names)}")
+        j = self.model.getJointId(name)
+        if self.model.joints[j].nv != 1:
+            raise InputError(f"{self.urdf}: joint {name!r} has {self.model.joints[j].nv} "
+                             f"degrees of freedom; passive elements need 1")
+        return self.model.joints[j].idx_v
+
+    def with_overrides(self, tank: dict | None = None, liquid: dict | None = None,
+                       joints: dict[str, JointElements] | None = None) -> System:
+        """A copy with tank/liquid keys replaced (scenario keys override the URDF element)."""
+        t = replace(self.tank, **(tank or {}))
+        lq = replace(self.liquid, **(liquid or {}))
+        js = dict(self.joints)
+        for name in joints or {}:
+            self.joint_index(name)
+        js.update(joints or {})
+        return System(self.model, self.model.createData(), self.tank_frame, t, lq, self.urdf,
+                      list(self.package_dirs), js)
+
+    def visual_model(self):
+        """Pinocchio's visual GeometryModel, meshes resolved in ``package_dirs``."""
+        return pin.buildGeomFromUrdf(self.model, str(self.urdf), pin.GeometryType.VISUAL,
+                                     package_dirs=[str(p) for p in self.package_dirs])
+
+
+def _floats(where: str, key: str, text: str | None, n: int, default=None):
+    if text is None:
+        if default is None:
+            raise InputError(f"{where}: attribute {key!r} is missing")
+        return default
+    try:
+        vals = [float(v) for v in text.split()]
+    except ValueError:
+        raise InputError(f"{where}: attribute {key}={text!r} must be {n} number(s)") from None
+    if len(vals) != n or not all(math.isfinite(v) for v in vals):
+        raise InputError(f"{where}: attribute {key}={text!r} must be {n} finite number(s)")
+    return vals
+
+
+def read_tank_element(urdf: Path) -> tuple[str, Tank, Liquid, pin.SE3]:
+    """Parse ``<sloshpin:tank>``: (link name, tank, liquid, offset of T in the link frame)."""
+    try:
+        root = ET.parse(urdf).getroot()
+    except ET.ParseError as e:
+        raise InputError(f"{urdf}: not a valid URDF (XML): {e}") from None
+    except OSError as e:
+        raise InputError(f"{urdf}: cannot read the URDF: {e.strerror}") from None
+    elems = root.findall(f"{{{NAMESPACE}}}tank")
+    where = f"{urdf}: <sloshpin:tank>"
+    if not elems:
+        raise InputError(f"{urdf}: no <sloshpin:tank> element: declare "
+                         f'xmlns:sloshpin="{NAMESPACE}" on <robot> and add '
+                         f'<sloshpin:tank link="..." width=".." height=".." depth=".." '
+                         f'fill=".."/> at the top level')
+    if len(elems) > 1:
+        raise InputError(f"{where}: only one tank per URDF is supported, found {len(elems)}")
+    el = elems[0]
+    allowed = {"link", "width", "height", "depth", "fill", "density", "damping", "xyz", "rpy"}
+    unknown = sorted(set(el.attrib) - allowed)
+    if unknown:
+        raise InputError(f"{where}: unknown attribute(s) {', '.join(unknown)}; allowed: "
+                         f"{', '.join(sorted(allowed))}")
+    link = el.get("link")
+    if not link:
+        raise InputError(f"{where}: attribute 'link' is missing (the link that holds the tank)")
+    size = {k: _floats(where, k, el.get(k), 1)[0] for k in ("width", "height", "depth", "fill")}
+    try:
+        tank = Tank(**size)
+        liquid = Liquid(density=_floats(where, "density", el.get("density"), 1, [1000.0])[0],
+                        damping=_floats(where, "damping", el.get("damping"), 1, [0.0])[0])
+    except InputError as e:
+        raise InputError(f"{where}: {e}") from None
+    xyz = _floats(where, "xyz", el.get("xyz"), 3, [0.0, 0.0, 0.0])
+    rpy = _floats(where, "rpy", el.get("rpy"), 3, [0.0, 0.0, 0.0])
+    offset = pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.array(xyz))
+    return link, tank, liquid, offset
+
+
+def load(urdf_path: str | Path, package_dirs: list[str | Path] | None = None) -> System:
+    """Load a URDF with a ``<sloshpin:tank>`` element.
+
+    Args:
+        urdf_path: the URDF file.
+        package_dirs: extra folders for package:// URIs; the URDF's folder and the installed
+            example-robot-data are always searched.
+
+    Returns:
+        The :class:`System`; its model has an extra frame ``sloshpin_tank`` (T).
+    """
+    urdf = Path(urdf_path).expanduser().resolve()
+    if not urdf.is_file():
+        raise InputError(f"{urdf_path}: no such URDF file")
+    link, tank, liquid, offset = read_tank_element(urdf)
+    try:
+        model = pin.buildModelFromUrdf(str(urdf))
+    except (RuntimeError, ValueError) as e:
+        raise InputError(f"{urdf}: Pinocchio cannot read this URDF: {e}") from None
+    if not model.existFrame(link):
+        links = sorted({f.name for f in model.frames if f.type == pin.FrameType.BODY})
+        raise InputError(f"{urdf}: <sloshpin:tank link={link!r}>: no such link; links: "
+                         f"{', '.join(links)}")
+    if model.nq != model.nv:
+        raise InputError(f"{urdf}: joints with nq != nv (continuous, spherical or free-flyer "
+                         f"joints) are not supported yet")
+    fid = model.getFrameId(link)
+    parent = model.frames[fid]
+    frame = pin.Frame(TANK_FRAME, parent.parentJoint, fid, parent.placement * offset,
+                      pin.FrameType.OP_FRAME)
+    tank_frame = model.addFrame(frame, False)
+    dirs = [urdf.parent] + [Path(p) for p in package_dirs or ()]
+    erd = example_robot_data_dir()
+    if erd is not None:
+        dirs.append(erd)
+    return System(model, model.createData(), tank_frame, tank, liquid, urdf, dirs)
+
+
+def passive_torque(system: System, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Springs and viscous dampers of ``system.joints``: generalised force, shape (nv,)."""
+    tau = np.zeros(system.nv)
+    for name, el in system.joints.items():
+        i = system.joint_index(name)
+        tau[i] -= el.stiffness * (q[i] - el.rest) + el.damping * v[i]
+    return tau
+
+
+def spring_energy(system: System, q: np.ndarray) -> float:
+    """Potential energy of the joint springs, J."""
+    e = 0.0
+    for name, el in system.joints.items():
+        i = system.joint_index(name)
+        e += 0.5 * el.stiffness * (q[i] - el.rest) ** 2
+    return e
+
+
+def friction_limits(system: System, liquid_mass: float, gravity: float) -> np.ndarray:
+    """Coulomb friction magnitude per dof (N or N m), shape (nv,); 0 where there is none.
+
+    The pin friction of eq. 49 is coefficient * radius * W, W the weight the joint supports:
+    its subtree's mass, plus the liquid's if the tank is in the subtree, times g.
+    """
+    out = np.zeros(system.nv)
+    model = system.model
+    if not system.joints:
+        return out
+    pin.computeSubtreeMasses(model, system.data)
+    tank_joint = model.frames[system.tank_frame].parentJoint
+    for name, el in system.joints.items():
+        if not el.has_friction:
+            continue
+        j = model.getJointId(name)
+        carried = system.data.mass[j]
+        k = tank_joint
+        while k > 0:
+            if k == j:
+                carried += liquid_mass
+                break
+            k = model.parents[k]
+        out[model.joints[j].idx_v] = el.coulomb + el.pin_coefficient * el.pin_radius * (
+            carried * gravity)
+    return out
+
+
+def _check_joint_elements(d: dict, where: str) -> JointElements:
+    """Build JointElements from a scenario table (keys of DESIGN.md section 5)."""
+    allowed = {"stiffness", "rest", "damping", "coulomb", "pin_friction"}
+    unknown = sorted(set(d) - allowed)
+    if unknown:
+        raise InputError(f"{where}: unknown key(s) {', '.join(unknown)}; allowed: "
+                         f"{', '.join(sorted(allowed))}")
+    kw = {k: d[k] for k in ("stiffness", "rest", "damping", "coulomb") if k in d}
+    pf = d.get("pin_friction")
+    if pf is not None:
+        if not isinstance(pf, dict) or set(pf) - {"coefficient", "radius"}:
+            raise InputError(f"{where}.pin_friction must be a table "
+                             f"{{ coefficient = ..., radius = ... }}, got {pf!r}")
+        kw["pin_coefficient"] = check_range(f"{where}.pin_friction.coefficient",
+                                            pf.get("coefficient", 0.0), 0.0, math.inf)
+        kw["pin_radius"] = check_positive(f"{where}.pin_friction.radius", pf.get("radius"))
+    try:
+        return JointElements(**kw)
+    except InputError as e:
+        raise InputError(f"{where}: {e}") from None
