@@ -107,7 +107,9 @@ class CoupledModel:
         """Forward kinematics: (J, frame velocity, spatial drift, classical drift, placement)."""
         s = self.system
         model, data, fid = s.model, s.data, s.tank_frame
-        jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)
+        # (6, nv) even for nv = 1, which the binding returns as a flat (6,)
+        jac = np.asarray(pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)).reshape(
+            6, model.nv)
         pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
         pin.updateFramePlacement(model, data, fid)
         vf = pin.getFrameVelocity(model, data, fid, pin.LOCAL)
@@ -121,8 +123,8 @@ class CoupledModel:
         model, data = s.model, s.data
         q, v, yl = self.split(y)
         jac, vf, d_s, d_c, placement = self.tank_kinematics(q, v)
-        mass = pin.crba(model, data, q)
-        bias = pin.nonLinearEffects(model, data, q, v)
+        mass = np.asarray(pin.crba(model, data, q)).reshape(self.nv, self.nv)
+        bias = np.asarray(pin.nonLinearEffects(model, data, q, v)).reshape(self.nv)
         tau = self.controller.torque(t, q, v, model, data) + passive_torque(s, q, v)
 
         g_t = placement.rotation.T @ model.gravity.linear  # gravity in T, m/s^2

@@ -326,6 +326,144 @@ def _integrate(problem, sim, y, dt, n_steps, every, rec, bar, callback, scale=1.
     return status, message, t
 
 
+class _Coupled:
+    """Structure and liquid together: state [q, v, xi, Phi] ([q, v] without a liquid state)."""
+
+    def __init__(self, cm, interp: np.ndarray):
+        self.cm, self.interp = cm, interp
+        self.model = cm.liquid
+        self.n = 2 * cm.nv
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        st = self.cm.evaluate(t, y)
+        parts = [y[self.n // 2:self.n], st.qdd]
+        if st.liquid_rates is not None:
+            parts.append(st.liquid_rates)
+        return np.concatenate(parts)
+
+    def smooth(self, y: np.ndarray) -> np.ndarray:
+        if not self.cm.has_liquid_state:
+            return y
+        return np.concatenate([y[:self.n], self.model.smooth(y[self.n:])])
+
+    def check(self, y: np.ndarray, t: float, sim: Simulation) -> None:
+        if not np.all(np.isfinite(y[:self.n])):
+            raise Breakdown(f"t = {t:.4f} s: the structure's state became non-finite")
+        if self.cm.has_liquid_state:
+            _check(self.model, y[self.n:], t, sim)
+
+    def row(self, t: float, y: np.ndarray) -> dict:
+        st = self.cm.evaluate(t, y, energy=True)
+        nv = self.cm.nv
+        if self.cm.has_liquid_state:
+            xi = self.model.split(y[self.n:])[0].copy()
+        else:
+            xi = np.full(self.model.n_nodes, self.model.tank.fill)
+        placement = self.cm.system.data.oMf[self.cm.system.tank_frame]
+        r = placement.rotation
+        return {
+            "surface_elevation": xi,
+            "probe_elevation": self.interp @ xi,
+            "wrench": st.wrench.copy(),
+            "energy": np.array([st.kinetic, st.potential, st.liquid_kinetic,
+                                st.liquid_potential]),
+            "volume": st.volume,
+            "tank_pose": np.array([placement.translation[0], placement.translation[2],
+                                   np.arctan2(r[0, 2], r[2, 2])]),
+            "q": y[:nv].copy(),
+            "v": y[nv:2 * nv].copy(),
+            "qdd": st.qdd.copy(),
+        }
+
+
+def run_coupled(system, q0=None, v0=None, mode: str = "bem", controller=None,
+                initial: Initial | None = None, simulation: Simulation | None = None,
+                output: Output | None = None, progress: bool = True,
+                callback: Callable[[float, np.ndarray], None] | None = None) -> Result:
+    """Simulate a structure and the liquid it carries, both motions unknown.
+
+    Args:
+        system: a :class:`~sloshpin.structure.System` from :func:`sloshpin.load`.
+        q0, v0: initial joint positions and velocities, shape (nq,), (nv,) (default zeros).
+        mode: "bem" (true interaction), "frozen" (the liquid as a rigid body) or "none".
+        controller: joint torques (:mod:`sloshpin.control`; default none).
+        initial, simulation, output: as for :func:`run_prescribed`; "level" uses the tank's
+            initial tilt about its y axis.
+
+    Returns:
+        The :class:`~sloshpin.result.Result`, with ``q``, ``v`` and ``qdd`` (T x n) added.
+    """
+    from .coupling import CoupledModel
+
+    initial = initial or Initial()
+    sim = simulation or Simulation()
+    output = output or Output()
+    tank = system.tank
+    for p in output.probes:
+        check_range("output.probes", p, 0.0, tank.width)
+    n = system.nv
+    q0 = np.zeros(n) if q0 is None else np.asarray(q0, float)
+    v0 = np.zeros(n) if v0 is None else np.asarray(v0, float)
+    for key, val in (("structure.q0", q0), ("structure.v0", v0)):
+        if val.shape != (n,) or not np.all(np.isfinite(val)):
+            raise InputError(f"{key} must be {n} finite numbers (joints "
+                             f"{', '.join(system.joint_names)}), got {val.tolist()}")
+    model = PotentialFlowLiquid(tank, system.liquid, sim.gravity,
+                                Discretisation(elements=sim.elements))
+    cm = CoupledModel(system, model, mode, controller, sim.gravity)
+    dt = sim.time_step(tank)
+    n_steps = max(1, int(math.ceil(sim.duration / dt - 1e-9)))
+    dt = sim.duration / n_steps
+    cm.relax = 2.0 * dt
+    every = max(1, int(round((output.sample_interval or 0.02) / dt)))
+    probe_x = np.asarray(output.probes, float)
+    interp = (CubicSpline(model.x, np.eye(model.x.size), axis=0)(probe_x - 0.5 * tank.width)
+              if probe_x.size else np.zeros((0, model.x.size)))
+
+    _, vf, _, _, placement = cm.tank_kinematics(q0, v0)
+    r = placement.rotation
+    theta0 = float(np.arctan2(r[0, 2], r[2, 2]))
+    y = np.concatenate([q0, v0])
+    if mode == "bem":
+        kind = "mode" if initial.surface in ("mode1", "mode") else initial.surface
+        m_n = 1 if initial.surface == "mode1" else initial.mode
+        xi0 = model.initial_surface(kind, initial.surface_amplitude, m_n, theta=theta0)
+        up = r.T @ np.array([0.0, 0.0, 1.0])
+        kin = Kinematics(velocity=vf.linear[[0, 2]], omega=float(vf.angular[1]),
+                         up=up[[0, 2]], height=float(placement.translation[2]))
+        y = np.concatenate([y, model.initial_state(xi0, kin, initial.velocity)])
+    problem = _Coupled(cm, interp)
+    rec = _Recorder(problem)
+    wall0 = time.perf_counter()
+    with threadpool_limits(limits=1, user_api="blas"):
+        status, message, t = _integrate(problem, sim, y, dt, n_steps, every, rec,
+                                        _progress(sim.duration, progress), callback,
+                                        scale=tank.fill)
+    wall = time.perf_counter() - wall0
+    t_end = rec.t[-1] if rec.t else 0.0
+    res = Result.from_rows(
+        t=np.array(rec.t), rows=rec.rows, probe_x=probe_x,
+        surface_x=model.x + 0.5 * tank.width,
+        summary={
+            "status": status, "message": message, "simulated_time": t_end,
+            "wall_time": wall, "real_time_factor": t_end / wall if wall > 0 else math.inf,
+            "gravity": sim.gravity, "time_step": dt, "rayleigh_mu": model.mu,
+            "first_mode_period": 2 * math.pi / tank.natural_frequency(1, sim.gravity),
+            "warnings": [message] if message else [],
+            "parameters": {
+                "urdf": str(system.urdf), "liquid_mode": mode, "q0": q0.tolist(),
+                "v0": v0.tolist(), "joints": {k: asdict(v) for k, v in system.joints.items()},
+                "controller": repr(controller), "tank": asdict(tank),
+                "liquid": asdict(system.liquid), "initial": asdict(initial),
+                "simulation": asdict(sim), "output": asdict(output),
+            },
+        })
+    for key in ("q", "v", "qdd"):
+        rows = rec.rows.get(key, [])
+        res.extra[key] = np.array(rows).reshape(len(rows), n)
+    return res
+
+
 def _check(model: PotentialFlowLiquid, y: np.ndarray, t: float, sim: Simulation) -> None:
     """Raise :class:`Breakdown` if the state left the model's range of validity."""
     xi, phi = model.split(y)
