@@ -19,7 +19,7 @@ from typing import Any
 
 from .motion import Harmonic, Motion, MotionSum, Still, TableMotion
 from .result import Result
-from .simulate import METHODS, Initial, Output, Simulation, run_prescribed
+from .simulate import METHODS, Initial, Output, Simulation, run_coupled, run_prescribed
 from .tank import InputError, Liquid, Tank
 
 if sys.version_info >= (3, 11):
@@ -66,6 +66,22 @@ KEYS: dict[str, dict[str, str]] = {
         "smoothing_every": ">= 0, steps between smoothing passes, 0 = off (default 10)",
         "max_slope": "> 0, stop when |dxi/dx| exceeds it (default 5)",
     },
+    "structure": {
+        "urdf": "URDF file with a <sloshpin:tank> element, relative to the scenario file",
+        "q0": "initial joint positions (m or rad), one per joint (default zeros)",
+        "q0_deg": "initial joint positions in degrees, revolute joints only",
+        "v0": "initial joint velocities (m/s or rad/s), one per joint (default zeros)",
+        "liquid": "one of bem (true interaction), frozen (rigid liquid), none (default bem)",
+        "joints": "[structure.joints.NAME] tables: stiffness, rest, damping, coulomb, "
+                  "pin_friction",
+    },
+    "controller": {
+        "type": "one of none, constant, pd (default none)",
+        "torque": "N or N m per joint, for type = constant",
+        "kp": "N m/rad (or N/m) per joint or one for all, >= 0, for type = pd",
+        "kd": "N m s/rad (or N s/m) per joint or one for all, >= 0, for type = pd",
+        "target": "joint positions held by the pd controller (default q0)",
+    },
     "output": {
         "probes": "m from the left wall, each in [0, tank.width] (default [])",
         "sample_interval": "s, > 0 (default about 0.02)",
@@ -85,12 +101,26 @@ _MOTION_KEYS = {
 _COMPONENT_TYPES = ("sway", "heave", "pitch", "table")
 
 # Tables of the design that later issues implement: refused with a clear reason.
-_NOT_YET = {
-    "structure": "coupled runs (a structure carrying the tank, [structure]) are not available "
-                 "yet in this version of sloshpin; prescribe the tank's motion with [motion]",
-    "controller": "controllers ([controller]) belong to coupled runs, which are not available "
-                  "yet in this version of sloshpin; prescribe the tank's motion with [motion]",
-}
+_NOT_YET: dict[str, str] = {}
+
+
+@dataclass
+class StructureSpec:
+    """The coupled part of a scenario: the structure that carries the tank.
+
+    Attributes:
+        system: the loaded URDF with its joint elements (tank and liquid overridden by the
+            scenario's [tank] and [liquid] keys).
+        q0, v0: initial joint positions and velocities, shape (nv,).
+        mode: "bem" (true interaction), "frozen" (rigid liquid) or "none" (no liquid).
+        controller: the joint torques.
+    """
+
+    system: Any
+    q0: Any
+    v0: Any
+    mode: str = "bem"
+    controller: Any = None
 
 
 @dataclass
@@ -112,6 +142,7 @@ class Scenario:
     output: Output = field(default_factory=Output)
     source: Path | None = None
     motion_spec: dict | None = None
+    structure: StructureSpec | None = None
 
     def parameters(self) -> dict[str, Any]:
         """The scenario as plain dicts (for summary.json): one entry per table, plus source."""
@@ -124,6 +155,11 @@ class Scenario:
             "simulation": asdict(self.simulation),
             "output": asdict(self.output),
             "source": str(self.source) if self.source is not None else None,
+            "structure": None if self.structure is None else {
+                "urdf": str(self.structure.system.urdf), "q0": list(self.structure.q0),
+                "v0": list(self.structure.v0), "liquid": self.structure.mode,
+                "joints": {k: asdict(v) for k, v in self.structure.system.joints.items()},
+                "controller": repr(self.structure.controller)},
         }
 
 
@@ -188,6 +224,10 @@ def _build(doc: dict, path: Path) -> Scenario:
             raise InputError(reason)
     _check_keys(doc, KEYS, "", what="tables")
     tables = {name: _table(doc, name) for name in KEYS}
+    if "structure" in doc:
+        return _build_coupled(doc, tables, path)
+    if "controller" in doc:
+        raise InputError("[controller] needs a [structure] (a coupled run)")
     if "tank" not in doc:
         raise InputError("the [tank] table is required: width, height, depth, fill (m)")
     tank = _tank(tables["tank"])
@@ -200,6 +240,88 @@ def _build(doc: dict, path: Path) -> Scenario:
     _check_table_span(motion, spec, simulation)
     return Scenario(tank=tank, liquid=liquid, motion=motion, initial=initial,
                     simulation=simulation, output=output, source=path, motion_spec=spec)
+
+
+def _build_coupled(doc: dict, tables: dict, path: Path) -> Scenario:
+    from .structure import _check_joint_elements, load
+
+    if "motion" in doc:
+        raise InputError("[motion] and [structure] exclude each other: with a structure the "
+                         "tank's motion is computed, not prescribed")
+    st = tables["structure"]
+    _check_keys(st, KEYS["structure"], "structure")
+    urdf = Path(_string(st, "structure", "urdf")).expanduser()
+    if not urdf.is_absolute():
+        urdf = path.parent / urdf
+    system = load(urdf)
+    _check_keys(tables["tank"], KEYS["tank"], "tank")
+    _check_keys(tables["liquid"], KEYS["liquid"], "liquid")
+    tank_over = {k: _number(tables["tank"], "tank", k) for k in tables["tank"]}
+    liquid_over = {k: _number(tables["liquid"], "liquid", k) for k in tables["liquid"]}
+    joints_t = st.get("joints", {})
+    if not isinstance(joints_t, dict):
+        raise InputError("structure.joints must be tables [structure.joints.NAME]")
+    joints = {}
+    for name, jt in joints_t.items():
+        if not isinstance(jt, dict):
+            raise InputError(f"structure.joints.{name} must be a table")
+        joints[name] = _check_joint_elements(jt, f"structure.joints.{name}")
+    system = system.with_overrides(tank=tank_over, liquid=liquid_over, joints=joints)
+    n = system.nv
+    names = ", ".join(system.joint_names)
+    if "q0" in st and "q0_deg" in st:
+        raise InputError("give structure.q0 or structure.q0_deg, not both")
+    q0 = _vector(st, "structure", "q0_deg" if "q0_deg" in st else "q0", n, names)
+    if "q0_deg" in st:
+        for j in range(1, system.model.njoints):
+            jm = system.model.joints[j]
+            if jm.nv and not jm.shortname().startswith("JointModelR"):
+                raise InputError(f"structure.q0_deg: joint {system.model.names[j]!r} is not "
+                                 f"revolute; give structure.q0 in SI units")
+        q0 = [math.radians(a) for a in q0]
+    v0 = _vector(st, "structure", "v0", n, names)
+    mode = _choice(st, "structure", "liquid", ("bem", "frozen", "none"), "bem")
+    controller = _controller(tables["controller"], n, q0)
+    tank = system.tank
+    initial = _initial(tables["initial"])
+    simulation = _simulation(tables["simulation"])
+    output = _output(tables["output"], tank)
+    return Scenario(tank=tank, liquid=system.liquid, initial=initial, simulation=simulation,
+                    output=output, source=path, motion_spec={"type": "computed"},
+                    structure=StructureSpec(system, q0, v0, mode, controller))
+
+
+def _vector(t: dict, where: str, key: str, n: int, names: str) -> list[float]:
+    v = t.get(key, [0.0] * n)
+    if not isinstance(v, list) or len(v) != n or not all(_is_number(x) for x in v):
+        raise InputError(f"{where}.{key} must be a list of {n} numbers (joints {names}), "
+                         f"got {v!r}")
+    return [float(x) for x in v]
+
+
+def _controller(t: dict, n: int, q0: list[float]):
+    from .control import ConstantTorque, JointPD, NoTorque
+
+    kind = _choice(t, "controller", "type", ("none", "constant", "pd"), "none")
+    allowed = {"none": {"type"}, "constant": {"type", "torque"},
+               "pd": {"type", "kp", "kd", "target"}}[kind]
+    _check_keys(t, allowed, "controller", what=f"keys for type = {kind}")
+    if kind == "none":
+        return NoTorque()
+    if kind == "constant":
+        return ConstantTorque(tuple(_vector(t, "controller", "torque", n, f"{n} joints")))
+
+    def gains(key):
+        v = t.get(key, 0.0)
+        if _is_number(v):
+            v = [float(v)] * n
+        g = _vector({key: v}, "controller", key, n, f"{n} joints")
+        if min(g) < 0:
+            raise InputError(f"controller.{key} must be >= 0, got {v!r}")
+        return g
+
+    target = _vector(t, "controller", "target", n, f"{n} joints") if "target" in t else q0
+    return JointPD(gains("kp"), gains("kd"), hold=target)
 
 
 def _tank(t: dict) -> Tank:
@@ -438,8 +560,13 @@ def run(scenario_or_path: Scenario | str | Path, progress: bool = True) -> Resul
     sc = scenario_or_path if isinstance(scenario_or_path, Scenario) \
         else load_scenario(scenario_or_path)
     with in_file(sc.source):
-        result = run_prescribed(sc.tank, sc.liquid, sc.motion, sc.initial, sc.simulation,
-                                sc.output, progress=progress)
+        if sc.structure is not None:
+            st = sc.structure
+            result = run_coupled(st.system, st.q0, st.v0, st.mode, st.controller, sc.initial,
+                                 sc.simulation, sc.output, progress=progress)
+        else:
+            result = run_prescribed(sc.tank, sc.liquid, sc.motion, sc.initial,
+                                    sc.simulation, sc.output, progress=progress)
     result.summary.update(sc.parameters())
     result.summary["sloshpin_version"] = __version__
     return result

@@ -98,7 +98,7 @@ def test_bad_input_exits_2_with_the_key_and_no_traceback(tmp_path):
      "output.probes[0] = 2.0 m is outside the tank"),
     (lambda s: s.replace('type = "sway"\namplitude = 0.01\nperiod = 1.6',
                          'type = "table"\nfile = "missing.csv"'), "cannot read the table"),
-    (lambda s: s + "[structure]\nurdf = 'x.urdf'\n", "not available yet"),
+    (lambda s: s + "[structure]\nurdf = 'x.urdf'\n", "[motion] and [structure] exclude"),
 ])
 def test_bad_input_in_process(tmp_path, capsys, edit, expected):
     path = scenario(tmp_path, edit(TINY))

@@ -246,12 +246,18 @@ def test_unknown_key_lists_allowed_keys(tmp_path):
 def test_unknown_table_lists_allowed_tables(tmp_path):
     msg = error_of(tmp_path, TANK + "[fluid]\ndensity = 1000\n")
     assert "unknown table or top-level key fluid" in msg
-    assert "initial, liquid, motion, output, simulation, tank" in msg
+    assert ("controller, initial, liquid, motion, output, simulation, structure, tank"
+            in msg)
 
 
-def test_structure_and_later_features_are_refused_plainly(tmp_path):
+def test_structure_errors_and_later_features_are_refused_plainly(tmp_path):
     msg = error_of(tmp_path, TANK + '[structure]\nurdf = "a.urdf"\n')
-    assert "coupled runs" in msg and "not available yet" in msg
+    assert "a.urdf: no such URDF file" in msg
+    msg = error_of(tmp_path, TANK + '[motion]\ntype = "sway"\namplitude = 0.01\nperiod = 1\n'
+                   '[structure]\nurdf = "a.urdf"\n')
+    assert "[motion] and [structure] exclude each other" in msg
+    msg = error_of(tmp_path, TANK + '[controller]\ntype = "pd"\n')
+    assert "[controller] needs a [structure]" in msg
     msg = error_of(tmp_path, TANK + "[output]\nhtml = true\n")
     assert "output.html" in msg and "not available yet" in msg
 
