@@ -63,8 +63,9 @@ class Simulation:
     Attributes:
         duration: simulated time, s (> 0).
         dt: time step, s, for method "rk4"; None gives T_1 / 50 (T_1 the first sloshing
-            period: the Fig. 5 probe elevation is then within 0.2 % of its dt -> 0 limit,
-            benchmarks/convergence.py). For the adaptive methods, the interval between
+            period: the Fig. 5 probe elevation is then within 0.01 % of its dt -> 0 limit,
+            benchmarks/convergence.py), shortened if RK4's stability needs it at fine
+            meshes (see ``time_step``). For the adaptive methods, the interval between
             smoothing passes and samples.
         method: "rk4" (classical fixed-step Runge-Kutta) or a scipy ``solve_ivp`` method:
             "RK45", "DOP853" (explicit), "Radau", "BDF", "LSODA" (implicit / stiff).
@@ -105,10 +106,17 @@ class Simulation:
                            check_positive("simulation.max_slope", self.max_slope))
 
     def time_step(self, tank: Tank) -> float:
-        """dt, or T_1 / 50 by default, s."""
+        """dt, or by default T_1 / 50 capped for stability, s.
+
+        Classical RK4 is stable for |omega dt| < 2.83; the fastest free-surface wave the mesh
+        carries has omega_max^2 = g pi N / b (wavelength two elements). The default keeps
+        omega_max dt <= 2 (it binds above N of about 150 for a 1 m tank).
+        """
         if self.dt is not None:
             return self.dt
-        return 2.0 * math.pi / tank.natural_frequency(1, self.gravity) / 50.0
+        t1 = 2.0 * math.pi / tank.natural_frequency(1, self.gravity)
+        omega_max = math.sqrt(self.gravity * math.pi * self.elements / tank.width)
+        return min(t1 / 50.0, 2.0 / omega_max)
 
 
 @dataclass(frozen=True)
