@@ -39,6 +39,8 @@ def plot_result(result: Result, directory: str | Path | None = None,
         "wrench.png": _wrench(result, show),
         "energy.png": _energy(result, show),
     }
+    if "q" in result.extra:
+        figures["joints.png"] = _joints(result, show)
     written = []
     if directory is not None:
         d = Path(directory)
@@ -148,10 +150,27 @@ def _wrench(result: Result, show: bool) -> Figure:
     return fig
 
 
+def _joints(result: Result, show: bool) -> Figure:
+    """(e) joint positions and velocities of a coupled run."""
+    fig, (ax_q, ax_v) = _figure(show, rows=2, height=6.0)
+    names = result.summary.get("joint_names") or [f"q{i}" for i in range(result.q.shape[1])]
+    for i, name in enumerate(names):
+        ax_q.plot(result.t, result.q[:, i], label=name)
+        ax_v.plot(result.t, result.v[:, i], label=name)
+    ax_q.set(ylabel="q (m or rad)", title="Joint positions and velocities")
+    ax_v.set(xlabel=_time_label(result), ylabel="v (m/s or rad/s)")
+    ax_q.legend(loc="best", fontsize="small")
+    return fig
+
+
 def _energy(result: Result, show: bool) -> Figure:
-    """(d) liquid kinetic, potential and total energy, and the relative volume drift."""
+    """(d) kinetic, potential and total energy, and the relative volume drift."""
     fig, (ax_e, ax_v) = _figure(show, rows=2, height=6.0)
     kinetic, potential = result.energy[:, 2], result.energy[:, 3]
+    structure = result.energy[:, 0] + result.energy[:, 1]
+    if np.any(structure != 0.0):
+        ax_e.plot(result.t, structure, label="structure (kinetic + potential + springs)")
+        ax_e.plot(result.t, structure + kinetic + potential, "k--", lw=1.2, label="total")
     ax_e.plot(result.t, kinetic, label="liquid kinetic")
     ax_e.plot(result.t, potential, label="liquid potential")
     ax_e.plot(result.t, kinetic + potential, "k", lw=1.2, label="liquid total")

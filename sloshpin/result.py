@@ -72,6 +72,16 @@ class Result:
         return self.summary.get("message", "")
 
     @property
+    def q(self) -> np.ndarray | None:
+        """Joint positions of a coupled run, shape (T, n); None for prescribed motion."""
+        return self.extra.get("q")
+
+    @property
+    def v(self) -> np.ndarray | None:
+        """Joint velocities of a coupled run, shape (T, n); None for prescribed motion."""
+        return self.extra.get("v")
+
+    @property
     def total_energy(self) -> np.ndarray:
         """Sum of the energy columns, J, shape (T,)."""
         return self.energy.sum(axis=1)

@@ -458,6 +458,7 @@ def run_coupled(system, q0=None, v0=None, mode: str = "bem", controller=None,
             "gravity": sim.gravity, "time_step": dt, "rayleigh_mu": model.mu,
             "first_mode_period": 2 * math.pi / tank.natural_frequency(1, sim.gravity),
             "warnings": [message] if message else [],
+            "joint_names": system.joint_names,
             "parameters": {
                 "urdf": str(system.urdf), "liquid_mode": mode, "q0": q0.tolist(),
                 "v0": v0.tolist(), "joints": {k: asdict(v) for k, v in system.joints.items()},
