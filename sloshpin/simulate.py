@@ -264,7 +264,7 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
                                         scale=tank.fill)
     wall = time.perf_counter() - wall0
     t_end = rec.t[-1] if rec.t else 0.0
-    return Result.from_rows(
+    res = Result.from_rows(
         t=np.array(rec.t), rows=rec.rows, probe_x=probe_x,
         surface_x=model.x + 0.5 * tank.width,
         summary={
@@ -285,6 +285,8 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
                              "bottom": model.mesh.n_bottom},
             },
         })
+    _slope_report(model, res.surface_elevation, res.t, res.summary)
+    return res
 
 
 def _integrate(problem, sim, y, dt, n_steps, every, rec, bar, callback, scale=1.0):
@@ -470,7 +472,25 @@ def run_coupled(system, q0=None, v0=None, mode: str = "bem", controller=None,
     for key in ("q", "v", "qdd"):
         rows = rec.rows.get(key, [])
         res.extra[key] = np.array(rows).reshape(len(rows), n)
+    if mode == "bem":
+        _slope_report(model, res.surface_elevation, res.t, res.summary)
     return res
+
+
+def _slope_report(model: PotentialFlowLiquid, surface: np.ndarray, t: np.ndarray,
+                  summary: dict) -> None:
+    """Record the steepest surface slope of the samples; warn where smoothing shapes it."""
+    if surface.size == 0:
+        return
+    slopes = np.abs(surface @ model.d_dx.T).max(axis=1)
+    i = int(np.argmax(slopes))
+    summary["max_surface_slope"] = float(slopes[i])
+    summary["max_surface_slope_time"] = float(t[i])
+    if slopes[i] > 1.0:
+        summary["warnings"].append(
+            f"the free surface became steep (|dxi/dx| up to {slopes[i]:.2f} at t = {t[i]:.3f} s): "
+            f"there the result depends on the smoothing (simulation.smoothing_every) and on "
+            f"the resolution; check it under refinement")
 
 
 def _check(model: PotentialFlowLiquid, y: np.ndarray, t: float, sim: Simulation) -> None:

@@ -156,7 +156,9 @@ def test_breakdown_on_steepness(tmp_path, capsys):
 def test_demo_list_version_and_help(capsys):
     assert main(["demo", "--list"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("pitch") and "sway       Prescribed sway: Fig. 5 of Ortiz" in out
+    names = [line.split()[0] for line in out.splitlines()]
+    assert names == ["pendulum", "pitch", "spring-tank", "sway"], out
+    assert "Prescribed sway: Fig. 5 of Ortiz" in out and "spring-mounted cart" in out
     for args in (["--version"], ["--help"]):
         with pytest.raises(SystemExit) as e:
             main(args)
@@ -174,4 +176,4 @@ def test_usage_errors_exit_2(tmp_path, capsys):
         main(["demo", "--out", str(tmp_path)])
     assert e.value.code == 2 and "--list" in capsys.readouterr().err
     assert main(["demo", "nosuch", "--out", str(tmp_path)]) == 2
-    assert "unknown demo 'nosuch'; available demos: pitch, sway" in capsys.readouterr().err
+    assert "unknown demo 'nosuch'; available demos: pendulum, pitch, spring-tank, sway" in capsys.readouterr().err
