@@ -25,6 +25,8 @@ from .structure import System, friction_limits, passive_torque, spring_energy
 
 IN_PLANE = np.array([0, 2, 4])  # f_x, f_z, m_y / a_x, a_z, alpha_y in a 6-vector
 LIQUID_MODES = ("bem", "frozen", "none")
+_GX, _GW = np.polynomial.legendre.leggauss(3)
+_GAUSS_S, _GAUSS_W = 0.5 * (1.0 + _GX), 0.5 * _GW  # nodes and weights on [0, 1]
 
 
 @dataclass
@@ -49,12 +51,12 @@ def liquid_inertia(model: PotentialFlowLiquid, xi: np.ndarray) -> pin.Inertia:
     tank = model.tank
     rho_e = model.liquid.density * tank.depth
     x = model.x
-    # exact moments of the region under the polygon: 3-point Gauss per segment
-    gx, gw = np.polynomial.legendre.leggauss(3)
+    # exact moments of the region under the polygon: 3-point Gauss per segment (the
+    # integrands are cubic there)
     x0, x1 = x[:-1, None], x[1:, None]
-    xs = 0.5 * (x0 + x1) + 0.5 * (x1 - x0) * gx
-    zs = np.interp(xs, x, xi)
-    w = 0.5 * (x1 - x0) * gw
+    xs = x0 + (x1 - x0) * _GAUSS_S
+    zs = xi[:-1, None] + (xi[1:, None] - xi[:-1, None]) * _GAUSS_S
+    w = (x1 - x0) * _GAUSS_W
     area = np.sum(w * zs)
     sx, sz = np.sum(w * xs * zs), np.sum(w * zs * zs / 2)
     ixx, izz, ixz = np.sum(w * xs * xs * zs), np.sum(w * zs ** 3 / 3), np.sum(w * xs * zs ** 2 / 2)
@@ -148,7 +150,7 @@ class CoupledModel:
                 up = -g_t / self.g
                 kin = Kinematics(velocity=vf.linear[[0, 2]], omega=float(vf.angular[1]),
                                  up=up[[0, 2]], height=float(placement.translation[2]))
-                ev = self.liquid.evaluate(yl, kin, wrench=True)
+                ev = self.liquid.evaluate(yl, kin, wrench=True, energy=energy)
                 rates = ev.rates
                 ip = IN_PLANE
                 h6[np.ix_(ip, ip)] = ev.h

@@ -157,6 +157,12 @@ class PotentialFlowLiquid:
         self._wall_pts = topo.slot_point[m.wall_slots]
         self._surface_points = np.arange(self.x.size)
         self._dx = np.diff(self.x)
+        # d/ds along each wall side as fixed matrices: the side walls' nodes sit at fixed
+        # fractions of the wetted height, so d/dz there is (d/dfrac) / xi_wall
+        eye_w = np.eye(m.n_wall + 1)
+        self._d_frac = np.gradient(eye_w, m._frac, axis=0, edge_order=2)
+        xb = m._xb
+        self._d_bottom = np.gradient(np.eye(xb.size), xb, axis=0, edge_order=2)
 
     # ------------------------------------------------------------------ state
     @property
@@ -248,8 +254,12 @@ class PotentialFlowLiquid:
         q = slot_xy[:, 1] * nrm[:, 0] - slot_xy[:, 0] * nrm[:, 1]
         return solve_neumann(infl, q)
 
-    def evaluate(self, y: np.ndarray, kin: Kinematics, wrench: bool = False) -> Evaluation:
-        """Rates of the state, and optionally the wrench decomposition W0 + H a."""
+    def evaluate(self, y: np.ndarray, kin: Kinematics, wrench: bool = False,
+                 energy: bool | None = None) -> Evaluation:
+        """Rates of the state, and optionally the wrench decomposition W0 + H a.
+
+        ``energy`` (default: as ``wrench``) also computes the energies and the volume.
+        """
         m = self.mesh
         n1 = self.x.size
         xi, phi = self.split(y)
@@ -312,6 +322,9 @@ class PotentialFlowLiquid:
             return Evaluation(rates=rates, w0=None, h=None, kinetic=np.nan, potential=np.nan,
                               volume=np.nan, max_slope=np.nan)
         w0, hmat = self._wrench(prob, psi_fs, phi_all, big_l, zrel, slot_xy, kin)
+        if energy is False:
+            return Evaluation(rates=rates, w0=w0, h=hmat, kinetic=np.nan, potential=np.nan,
+                              volume=np.nan, max_slope=np.nan)
         kinetic, potential, area = self._energy(xi, phi_all, q_fs, q_wall, elen, kin)
         return Evaluation(rates=rates, w0=w0, h=hmat, kinetic=kinetic, potential=potential,
                           volume=area * self.tank.depth, max_slope=float(np.max(np.abs(xi_x))))
@@ -361,14 +374,17 @@ class PotentialFlowLiquid:
 
         sp = m.topology.slot_point
         psi_w = psi_pts[sp[m.wall_slots]]
-        # tangential velocity on each wall side, from phi along the side
+        # tangential velocity on each wall side, from phi along the side (t along the
+        # traversal: bottom +x, right wall +z, left wall -z)
+        xi = slot_xy[m.side_slots["right"][-1], 1], slot_xy[m.side_slots["left"][0], 1]
         ut2 = np.empty(m.wall_slots.size)
         start = 0
-        for side, t_vec in (("bottom", (1.0, 0.0)), ("right", (0.0, 1.0)), ("left", (0.0, -1.0))):
+        for side, d_op, t_vec in (("bottom", self._d_bottom, (1.0, 0.0)),
+                                  ("right", self._d_frac / xi[0], (0.0, 1.0)),
+                                  ("left", -self._d_frac[::-1, ::-1] / xi[1], (0.0, -1.0))):
             slots = m.side_slots[side]
             xy = slot_xy[slots]
-            arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
-            dphi = np.gradient(phi_all[sp[slots]], arc, edge_order=2)
+            dphi = d_op @ phi_all[sp[slots]]
             wt = (ux + om * xy[:, 1]) * t_vec[0] + (uz - om * xy[:, 0]) * t_vec[1]
             ut2[start:start + slots.size] = (dphi - wt) ** 2
             start += slots.size
