@@ -21,7 +21,7 @@ import pinocchio as pin
 
 from .control import Controller, NoTorque
 from .liquid.model import Kinematics, PotentialFlowLiquid
-from .structure import System, friction_limits, passive_torque, spring_energy
+from .structure import System, friction_limits, spring_energy
 
 IN_PLANE = np.array([0, 2, 4])  # f_x, f_z, m_y / a_x, a_z, alpha_y in a 6-vector
 LIQUID_MODES = ("bem", "frozen", "none")
@@ -96,6 +96,13 @@ class CoupledModel:
         self.friction = friction_limits(system, m_liquid, self.g)
         self.nv = system.nv
         self._rigid = liquid_inertia(liquid, np.full(liquid.n_nodes, liquid.tank.fill))
+        # passive springs and dampers as vectors over v (looked up by name once)
+        self._k = np.zeros(self.nv)
+        self._rest = np.zeros(self.nv)
+        self._c = np.zeros(self.nv)
+        for name, el in system.joints.items():
+            i = system.joint_index(name)
+            self._k[i], self._rest[i], self._c[i] = el.stiffness, el.rest, el.damping
 
     @property
     def has_liquid_state(self) -> bool:
@@ -127,7 +134,8 @@ class CoupledModel:
         jac, vf, d_s, d_c, placement = self.tank_kinematics(q, v)
         mass = np.asarray(pin.crba(model, data, q)).reshape(self.nv, self.nv)
         bias = np.asarray(pin.nonLinearEffects(model, data, q, v)).reshape(self.nv)
-        tau = self.controller.torque(t, q, v, model, data) + passive_torque(s, q, v)
+        tau = (self.controller.torque(t, q, v, model, data)
+               - self._k * (q - self._rest) - self._c * v)
 
         g_t = placement.rotation.T @ model.gravity.linear  # gravity in T, m/s^2
         a_g = np.concatenate([g_t, np.zeros(3)])

@@ -1,0 +1,91 @@
+"""Speed of coupled runs: the spring-tank and pendulum demos, on one core.
+
+Prints each demo's real-time factor (simulated seconds per wall-clock second, over a
+shortened run), and the split of one coupled stage between the liquid (BEM with the wrench
+W0 + H a) and the structure side (Pinocchio's M, b, J and drifts, and the n x n solve), with
+the Pinocchio calls alone.
+
+Usage: python benchmarks/coupled_speed.py [--duration S]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+import pinocchio as pin
+from threadpoolctl import threadpool_limits
+
+import sloshpin as sp
+from sloshpin.coupling import CoupledModel
+from sloshpin.demos import demo_path
+from sloshpin.liquid.model import Discretisation, PotentialFlowLiquid
+
+
+def median_time(fn, repeat: int = 300) -> float:
+    fn()
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return float(np.median(ts))
+
+
+def stage_split(sc: sp.Scenario) -> tuple[float, float, float]:
+    """(coupled stage, liquid part, Pinocchio calls) times, s, at the scenario's start."""
+    st = sc.structure
+    system = st.system
+    liq = PotentialFlowLiquid(system.tank, system.liquid, sc.simulation.gravity,
+                              Discretisation(elements=sc.simulation.elements))
+    cm = CoupledModel(system, liq, "bem", st.controller, sc.simulation.gravity)
+    q0, v0 = np.asarray(st.q0), np.asarray(st.v0) + 0.1
+    yl = liq.initial_state(liq.initial_surface("mode", 0.1 * system.tank.fill),
+                           sp.Kinematics(np.zeros(2), 0.0, np.array([0.0, 1.0])))
+    y = np.concatenate([q0, v0, yl])
+    kin = sp.Kinematics(np.array([0.1, 0.0]), 0.2, np.array([0.0, 1.0]))
+    model, data, fid = system.model, system.data, system.tank_frame
+
+    def pinocchio_calls():
+        pin.computeFrameJacobian(model, data, q0, fid, pin.LOCAL)
+        pin.forwardKinematics(model, data, q0, v0, np.zeros(model.nv))
+        pin.updateFramePlacement(model, data, fid)
+        pin.getFrameVelocity(model, data, fid, pin.LOCAL)
+        pin.getFrameAcceleration(model, data, fid, pin.LOCAL)
+        pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL)
+        pin.crba(model, data, q0)
+        pin.nonLinearEffects(model, data, q0, v0)
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        t_stage = median_time(lambda: cm.evaluate(0.0, y))
+        t_liquid = median_time(lambda: liq.evaluate(yl, kin, wrench=True, energy=False))
+        t_pin = median_time(pinocchio_calls)
+    return t_stage, t_liquid, t_pin
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--duration", type=float, default=3.0, help="simulated s per demo")
+    args = ap.parse_args()
+    for name in ("spring-tank", "pendulum"):
+        sc = sp.load_scenario(demo_path(name))
+        sim = sc.simulation
+        sc.simulation = sp.Simulation(**{**sim.__dict__, "duration": args.duration})
+        res = sp.run(sc, progress=False)
+        t_stage, t_liquid, t_pin = stage_split(sc)
+        other = t_stage - t_liquid
+        print(f"{name}: {res.status} over {res.t[-1]:.2f} s, dt = "
+              f"{res.summary['time_step'] * 1e3:.2f} ms, N = {sim.elements}")
+        print(f"  real-time factor:            {res.summary['real_time_factor']:7.2f}")
+        print(f"  one coupled stage:           {t_stage * 1e6:7.0f} us")
+        print(f"    liquid (BEM + wrench):     {t_liquid * 1e6:7.0f} us "
+              f"({100 * t_liquid / t_stage:.0f} %)")
+        print(f"    structure side, all:       {other * 1e6:7.0f} us "
+              f"({100 * other / t_stage:.0f} %)")
+        print(f"    of which Pinocchio calls:  {t_pin * 1e6:7.1f} us "
+              f"({100 * t_pin / t_stage:.1f} %)")
+
+
+if __name__ == "__main__":
+    main()
