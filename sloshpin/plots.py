@@ -41,6 +41,8 @@ def plot_result(result: Result, directory: str | Path | None = None,
     }
     if "q" in result.extra:
         figures["joints.png"] = _joints(result, show)
+    if "spring_cart" in result.summary:
+        figures["housner.png"] = _housner(result, show)
     written = []
     if directory is not None:
         d = Path(directory)
@@ -163,6 +165,29 @@ def _joints(result: Result, show: bool) -> Figure:
     return fig
 
 
+def _housner(result: Result, show: bool) -> Figure:
+    """(f) a spring-mounted cart: the BEM's q(t) beside Housner's two-mass model."""
+    from .housner import HousnerModel, spring_cart_response
+    from .tank import Liquid, Tank
+
+    cart = result.summary["spring_cart"]
+    par = result.summary["parameters"]
+    tank, liquid = Tank(**par["tank"]), Liquid(**par["liquid"])
+    g = result.summary["gravity"]
+    hm = HousnerModel.of(tank, liquid, g)
+    x = spring_cart_response(hm, cart["mass"], cart["stiffness"], cart["damping"],
+                             result.summary["rayleigh_mu"], cart["q0"], result.t)
+    fig, (ax,) = _figure(show, rows=1, height=4.0)
+    ax.plot(result.t, 1e3 * result.q[:, 0], label="sloshpin (nonlinear BEM, true interaction)")
+    ax.plot(result.t, 1e3 * x, "--", label=f"Housner's two-mass model (m_0 = {hm.m0:.1f} kg, "
+                                          f"m_1 = {hm.m1:.1f} kg)")
+    ax.set(xlabel=_time_label(result), ylabel=f"{cart['joint']} position q (mm)",
+           title=f"Spring-mounted cart: M = {cart['mass']:.4g} kg, K = {cart['stiffness']:.4g}"
+                 f" N/m, C = {cart['damping']:.4g} N s/m")
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
 def _energy(result: Result, show: bool) -> Figure:
     """(d) kinetic, potential and total energy, and the relative volume drift."""
     fig, (ax_e, ax_v) = _figure(show, rows=2, height=6.0)
@@ -175,8 +200,9 @@ def _energy(result: Result, show: bool) -> Figure:
     ax_e.plot(result.t, potential, label="liquid potential")
     ax_e.plot(result.t, kinetic + potential, "k", lw=1.2, label="liquid total")
     ax_e.set(ylabel="energy (J)",
-             title="Liquid energy (kinetic: absolute velocity; potential: relative to the "
-                   "still liquid at the origin)")
+             title=("Energy" if np.any(structure != 0.0) else "Liquid energy")
+             + " (liquid kinetic: absolute velocity; potential: relative to the still liquid "
+               "at the origin)")
     ax_e.legend(loc="best", fontsize="small")
     v0 = result.volume[0]
     ax_v.plot(result.t, 1e6 * (result.volume - v0) / v0, color="C3")

@@ -474,7 +474,31 @@ def run_coupled(system, q0=None, v0=None, mode: str = "bem", controller=None,
         res.extra[key] = np.array(rows).reshape(len(rows), n)
     if mode == "bem":
         _slope_report(model, res.surface_elevation, res.t, res.summary)
+    cart = _spring_cart(system, cm, q0)
+    if cart is not None:
+        res.summary["spring_cart"] = cart
     return res
+
+
+def _spring_cart(system, cm, q0) -> dict | None:
+    """Mass, spring and damper of a one-joint cart sliding along the tank's x axis, else None.
+
+    What a comparison with Housner's two-mass model (the paper's Fig. 6) needs.
+    """
+    import pinocchio as pin
+
+    model = system.model
+    if model.nv != 1 or not model.joints[1].shortname().startswith("JointModelP"):
+        return None
+    jac = cm.tank_kinematics(np.asarray(q0, float), np.zeros(1))[0]
+    if not np.allclose(jac[:, 0], [1.0, 0, 0, 0, 0, 0], atol=1e-9):
+        return None
+    pin.computeSubtreeMasses(model, system.data)
+    name = model.names[1]
+    el = system.joints.get(name)
+    return {"joint": name, "mass": float(system.data.mass[1]),
+            "stiffness": el.stiffness if el else 0.0, "damping": el.damping if el else 0.0,
+            "q0": float(q0[0])}
 
 
 def _slope_report(model: PotentialFlowLiquid, surface: np.ndarray, t: np.ndarray,

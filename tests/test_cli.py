@@ -176,4 +176,5 @@ def test_usage_errors_exit_2(tmp_path, capsys):
         main(["demo", "--out", str(tmp_path)])
     assert e.value.code == 2 and "--list" in capsys.readouterr().err
     assert main(["demo", "nosuch", "--out", str(tmp_path)]) == 2
-    assert "unknown demo 'nosuch'; available demos: pendulum, pitch, spring-tank, sway" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "unknown demo 'nosuch'; available demos: pendulum, pitch, spring-tank, sway" in err
