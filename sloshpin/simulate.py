@@ -474,10 +474,43 @@ def run_coupled(system, q0=None, v0=None, mode: str = "bem", controller=None,
         res.extra[key] = np.array(rows).reshape(len(rows), n)
     if mode == "bem":
         _slope_report(model, res.surface_elevation, res.t, res.summary)
+        decay = slosh_decay(res, res.summary["first_mode_period"])
+        if decay is not None:
+            res.summary["slosh_decay"] = decay
     cart = _spring_cart(system, cm, q0)
     if cart is not None:
         res.summary["spring_cart"] = cart
     return res
+
+
+def slosh_decay(result: Result, period: float) -> dict | None:
+    """How the sloshing dies out: the range of the wall elevations per first-mode period.
+
+    ``ranges`` (m): max - min of xi at the two walls (the larger) over consecutive windows of
+    one period T_1 from t = 0; ``settled_time`` (s): the start of the first window after
+    which every range stays below 10 % of the first window's (None if it never does). A
+    liquid that moves as a rigid body with its tank keeps only the slow quasi-static changes
+    of its surface.
+    """
+    t, xi = result.t, result.surface_elevation
+    if t.size < 2 or t[-1] < 2 * period:
+        return None
+    n = int(t[-1] / period)
+    ranges = []
+    for k in range(n):
+        m = (t >= k * period) & (t <= (k + 1) * period)
+        walls = xi[m][:, [0, -1]]
+        ranges.append(float(np.max(walls.max(axis=0) - walls.min(axis=0))))
+    ranges = np.array(ranges)
+    small = ranges < 0.1 * ranges[0]
+    settled = None
+    for k in range(n):
+        if small[k:].all():
+            settled = k * period
+            break
+    return {"period": period, "ranges": ranges.tolist(), "settled_time": settled,
+            "criterion": "wall-elevation range per first-mode period below 10 % of the "
+                         "first period's"}
 
 
 def _spring_cart(system, cm, q0) -> dict | None:
