@@ -585,8 +585,14 @@ def liquid_loads(resp: Response) -> dict[str, np.ndarray]:
     s = sy.structure
     g = lq.g
     pitch = bool(np.any(s.beta != 0.0))
-    s_x = lq.S_x if pitch else 0.0
-    j_o = lq.J_O if pitch else 0.0
+    # the moment of the impulsive part needs S_x under sway too (M_O = -S_x U' ...); only
+    # Housner's model has no pitch terms (NaN), and then only sway is allowed
+    if not (np.isfinite(lq.S_x) and np.isfinite(lq.J_O)):
+        if pitch:
+            raise ValueError("this liquid model has no pitch terms (Housner): sway only")
+        s_x = j_o = 0.0
+    else:
+        s_x, j_o = lq.S_x, lq.J_O
     d = np.where(np.isfinite(lq.d_n), lq.d_n, 0.0)
     u_dd = resp.a @ s.a
     th = resp.q @ s.beta
