@@ -44,7 +44,8 @@ Liquid modes: "frozen" is the rigid-liquid system (cart 4.8337 rad/s, pendulum 4
 "none" the bare structure (7.4953, 4.3715 rad/s): each follows its own oracle (cart 1.6e-5 /
 6.1e-5 of q0, pendulum 6.7e-4 / 6.4e-4; zero-crossing frequencies 4.36371 / 4.37141 rad/s).
 
-Known defects found here (strict xfails, so they report when fixed):
+Defects found here, since fixed (the BEM now solves for phi - U.r, so a tank's translation
+cannot excite the surface), and kept as tests:
 - A tank translating at constant velocity is not Galilean invariant: a flat surface moving
   at 1 m/s should stay flat, but grows from round-off at ~0.7 U N / b per second at the
   leading wall (N = 40: 27 /s, breakdown at 1.2 s; the same with the motion prescribed, so it
@@ -218,12 +219,12 @@ def test_pendulum_energy_is_conserved():
     assert drift[40] < drift[20], drift
 
 
-@pytest.mark.xfail(strict=True, reason="liquid model: without smoothing the pendulum's "
-                   "surface goes unstable at the wall nodes and the run stops at ~0.3 s")
 def test_pendulum_energy_without_smoothing():
-    res = _run(_pendulum(c=0.0, damping=0.0), [math.radians(5.0)], elements=20, smoothing=0,
-               duration=2.0)
+    # was a strict xfail until the BEM solved for phi - U.r (Galilean split)
+    s = _pendulum(c=0.0, damping=0.0)
+    res = _run(s, [math.radians(5.0)], elements=20, smoothing=0, duration=2.0)
     assert res.status == "completed", res.message
+    assert _drift(res, _rest_energy(s, 20)) < 5e-3
 
 
 # ------------------------------------------------------------------ momentum
@@ -266,10 +267,8 @@ def test_momentum_of_cart_and_liquid_moving():
     assert dev[20] < 0.02 and dev[40] < dev[20], dev
 
 
-@pytest.mark.xfail(strict=True, reason="liquid model not Galilean invariant: in a tank moving "
-                   "at constant velocity the flat surface grows from round-off at the leading "
-                   "wall (about 0.7 U N / b per s); breakdown at 1.2 s here")
 def test_uniformly_moving_cart_keeps_a_flat_surface():
+    # Galilean invariance (was a strict xfail: the surface grew at ~0.7 U N / b per s)
     res = _run(_cart(k=0.0, c=0.0, damping=0.0), [0.0], [1.0], elements=40, smoothing=0,
                duration=2.0)
     assert res.status == "completed", res.message

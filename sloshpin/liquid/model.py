@@ -275,31 +275,39 @@ class PotentialFlowLiquid:
 
         wall_xy = slot_xy[m.wall_slots]
         wn = m.wall_normals
-        # rigid velocity W = U + Omega x r on the walls, and its normal component (eq. 24)
-        wwx = ux + om * wall_xy[:, 1]
-        wwz = uz - om * wall_xy[:, 0]
-        q_wall = wwx * wn[:, 0] + wwz * wn[:, 1]
-        q_fs, phi_free = prob.solve(phi, q_wall)
+        # Galilean split: the BEM solves for phi' = Phi - U.r, which the tank's translation
+        # leaves alone (a uniformly moving tank has phi' = 0 exactly, whatever the mesh);
+        # on the walls only the rotation's normal velocity (Omega x r).n drives it (eq. 24)
+        q_wall_rel = om * (wall_xy[:, 1] * wn[:, 0] - wall_xy[:, 0] * wn[:, 1])
+        phi_rel = phi - ux * self.x - uz * xi
+        q_fs_rel, phi_free_rel = prob.solve(phi_rel, q_wall_rel)
 
         elen = np.hypot(*(slot_xy[m.topology.elem_b] - slot_xy[m.topology.elem_a]).T)
         if self.disc.compatibility:
             # eq. 40: zero net flux, corrected on the free surface where q is unknown
             e_fs = elen[self._fs_elems]
             e_w = elen[m.wall_elements]
-            flux = 0.5 * (e_fs @ (q_fs[:-1] + q_fs[1:])
-                          + e_w @ (q_wall[self._wall_ea] + q_wall[self._wall_eb]))
-            q_fs = q_fs - flux / e_fs.sum()
+            flux = 0.5 * (e_fs @ (q_fs_rel[:-1] + q_fs_rel[1:])
+                          + e_w @ (q_wall_rel[self._wall_ea] + q_wall_rel[self._wall_eb]))
+            q_fs_rel = q_fs_rel - flux / e_fs.sum()
 
         xi_x = self.d_dx @ xi
-        dphi_dx = self.d_dx @ phi
+        dphi_dx = self.d_dx @ phi_rel
         s2 = 1.0 + xi_x * xi_x
-        qs = q_fs * np.sqrt(s2)
+        s1 = np.sqrt(s2)
+        qs = q_fs_rel * s1
         vx = (dphi_dx - xi_x * qs) / s2
-        # at the walls the normal velocity is known exactly (eq. 24)
-        vx[0] = ux + om * xi[0]
-        vx[-1] = ux + om * xi[-1]
+        # at the walls the normal velocity is known exactly (eq. 24): here, the rotation's
+        vx[0] = om * xi[0]
+        vx[-1] = om * xi[-1]
         vz = qs + xi_x * vx
         vz[1:-1] = (xi_x[1:-1] * dphi_dx[1:-1] + qs[1:-1]) / s2[1:-1]
+        # back to the absolute velocity, potential and fluxes
+        vx += ux
+        vz += uz
+        q_wall = q_wall_rel + ux * wn[:, 0] + uz * wn[:, 1]
+        q_fs = q_fs_rel + (uz - ux * xi_x) / s1
+        phi_free = phi_free_rel + ux * point_xy[n1:, 0] + uz * point_xy[n1:, 1]
         wx = ux + om * xi
         wz = uz - om * self.x
         ur, vr = vx - wx, vz - wz
