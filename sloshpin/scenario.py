@@ -266,6 +266,11 @@ def _build_coupled(doc: dict, tables: dict, path: Path) -> Scenario:
         if not isinstance(jt, dict):
             raise InputError(f"structure.joints.{name} must be a table")
         joints[name] = _check_joint_elements(jt, f"structure.joints.{name}")
+    for name in joints:
+        try:
+            system.joint_index(name)
+        except InputError as e:
+            raise InputError(f"[structure.joints.{name}]: {e}") from None
     system = system.with_overrides(tank=tank_over, liquid=liquid_over, joints=joints)
     n = system.nv
     names = ", ".join(system.joint_names)

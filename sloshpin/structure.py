@@ -162,7 +162,9 @@ def read_tank_element(urdf: Path) -> tuple[str, Tank, Liquid, pin.SE3]:
     try:
         root = ET.parse(urdf).getroot()
     except ET.ParseError as e:
-        raise InputError(f"{urdf}: not a valid URDF (XML): {e}") from None
+        hint = (f' (declare the namespace on <robot>: xmlns:sloshpin="{NAMESPACE}")'
+                if "unbound prefix" in str(e) else "")
+        raise InputError(f"{urdf}: not a valid URDF (XML): {e}{hint}") from None
     except OSError as e:
         raise InputError(f"{urdf}: cannot read the URDF: {e.strerror}") from None
     elems = root.findall(f"{{{NAMESPACE}}}tank")
