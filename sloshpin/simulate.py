@@ -243,49 +243,69 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
     xi0 = model.initial_surface(kind, initial.surface_amplitude, mode, theta=float(pose0[2]))
     y = model.initial_state(xi0, Kinematics.from_pose(pose0, vel0), initial.velocity)
 
+    dt, n_steps, every = _steps(sim, tank, output)
+    res = _execute(_Prescribed(model, motion, _probe_matrix(model, output)), model, sim,
+                   output, y, dt, n_steps, every, progress, callback)
+    res.summary.update({
+        "parameters": {
+            "tank": asdict(tank), "liquid": asdict(liquid), "motion": repr(motion),
+            "initial": asdict(initial), "simulation": asdict(sim), "output": asdict(output),
+            "elements": {"surface": sim.elements, "wall": model.mesh.n_wall,
+                         "bottom": model.mesh.n_bottom},
+        },
+    })
+    _slope_report(model, res.surface_elevation, res.t, res.summary)
+    return res
+
+
+def _steps(sim: Simulation, tank: Tank, output: Output) -> tuple[float, int, int]:
+    """(dt, number of steps, steps between samples): dt shortened to divide the duration."""
     dt = sim.time_step(tank)
     n_steps = max(1, int(math.ceil(sim.duration / dt - 1e-9)))
     dt = sim.duration / n_steps
-    if output.sample_interval is None:
-        every = max(1, int(round(0.02 / dt)))
-    else:
-        every = max(1, int(round(output.sample_interval / dt)))
-    probe_x = np.asarray(output.probes, float)
-    interp = (CubicSpline(model.x, np.eye(model.x.size), axis=0)(probe_x - 0.5 * tank.width)
-              if probe_x.size else np.zeros((0, model.x.size)))
-    rec = _Recorder(_Prescribed(model, motion, interp))
+    every = max(1, int(round((output.sample_interval or 0.02) / dt)))
+    return dt, n_steps, every
 
+
+def _probe_matrix(model: PotentialFlowLiquid, output: Output) -> np.ndarray:
+    """Spline interpolation from the surface nodes to the probes, shape (P, N + 1)."""
+    probe_x = np.asarray(output.probes, float)
+    if not probe_x.size:
+        return np.zeros((0, model.x.size))
+    return CubicSpline(model.x, np.eye(model.x.size), axis=0)(probe_x - 0.5 * model.tank.width)
+
+
+def _execute(problem, model: PotentialFlowLiquid, sim: Simulation, output: Output,
+             y: np.ndarray, dt: float, n_steps: int, every: int, progress: bool,
+             callback) -> Result:
+    """Integrate ``problem`` from y at t = 0, timed, into a Result with the common summary.
+
+    The joint rows of coupled runs (q, v, qdd) go to ``extra``.
+    """
+    tank = model.tank
+    rec = _Recorder(problem)
     wall0 = time.perf_counter()
     # The BEM matrices are small (~100 x 100): threaded BLAS only adds overhead there, and
     # on a busy machine a great deal of it. Limited for this run only.
     with threadpool_limits(limits=1, user_api="blas"):
-        status, message, t = _integrate(rec.problem, sim, y, dt, n_steps, every, rec,
+        status, message, _ = _integrate(problem, sim, y, dt, n_steps, every, rec,
                                         _progress(sim.duration, progress), callback,
                                         scale=tank.fill)
     wall = time.perf_counter() - wall0
     t_end = rec.t[-1] if rec.t else 0.0
     res = Result.from_rows(
-        t=np.array(rec.t), rows=rec.rows, probe_x=probe_x,
+        t=np.array(rec.t), rows=rec.rows, probe_x=np.asarray(output.probes, float),
         surface_x=model.x + 0.5 * tank.width,
         summary={
-            "status": status,
-            "message": message,
-            "simulated_time": t_end,
-            "wall_time": wall,
-            "real_time_factor": t_end / wall if wall > 0 else math.inf,
-            "gravity": sim.gravity,
-            "time_step": dt,
-            "rayleigh_mu": model.mu,
+            "status": status, "message": message, "simulated_time": t_end,
+            "wall_time": wall, "real_time_factor": t_end / wall if wall > 0 else math.inf,
+            "gravity": sim.gravity, "time_step": dt, "rayleigh_mu": model.mu,
             "first_mode_period": 2 * math.pi / tank.natural_frequency(1, sim.gravity),
             "warnings": [message] if message else [],
-            "parameters": {
-                "tank": asdict(tank), "liquid": asdict(liquid), "motion": repr(motion),
-                "initial": asdict(initial), "simulation": asdict(sim), "output": asdict(output),
-                "elements": {"surface": sim.elements, "wall": model.mesh.n_wall,
-                             "bottom": model.mesh.n_bottom},
-            },
         })
-    _slope_report(model, res.surface_elevation, res.t, res.summary)
+    for key in ("q", "v", "qdd"):
+        if key in rec.rows:
+            res.extra[key] = np.array(rec.rows[key], float)
     return res
 
 
@@ -421,14 +441,9 @@ def run_coupled(system, q0=None, v0=None, mode: str = "bem", controller=None,
     model = PotentialFlowLiquid(tank, system.liquid, sim.gravity,
                                 Discretisation(elements=sim.elements))
     cm = CoupledModel(system, model, mode, controller, sim.gravity)
-    dt = sim.time_step(tank)
-    n_steps = max(1, int(math.ceil(sim.duration / dt - 1e-9)))
-    dt = sim.duration / n_steps
+    dt, n_steps, every = _steps(sim, tank, output)
     cm.relax = 2.0 * dt
-    every = max(1, int(round((output.sample_interval or 0.02) / dt)))
-    probe_x = np.asarray(output.probes, float)
-    interp = (CubicSpline(model.x, np.eye(model.x.size), axis=0)(probe_x - 0.5 * tank.width)
-              if probe_x.size else np.zeros((0, model.x.size)))
+    interp = _probe_matrix(model, output)
 
     _, vf, _, _, placement = cm.tank_kinematics(q0, v0)
     r = placement.rotation
@@ -442,36 +457,20 @@ def run_coupled(system, q0=None, v0=None, mode: str = "bem", controller=None,
         kin = Kinematics(velocity=vf.linear[[0, 2]], omega=float(vf.angular[1]),
                          up=up[[0, 2]], height=float(placement.translation[2]))
         y = np.concatenate([y, model.initial_state(xi0, kin, initial.velocity)])
-    problem = _Coupled(cm, interp)
-    rec = _Recorder(problem)
-    wall0 = time.perf_counter()
-    with threadpool_limits(limits=1, user_api="blas"):
-        status, message, t = _integrate(problem, sim, y, dt, n_steps, every, rec,
-                                        _progress(sim.duration, progress), callback,
-                                        scale=tank.fill)
-    wall = time.perf_counter() - wall0
-    t_end = rec.t[-1] if rec.t else 0.0
-    res = Result.from_rows(
-        t=np.array(rec.t), rows=rec.rows, probe_x=probe_x,
-        surface_x=model.x + 0.5 * tank.width,
-        summary={
-            "status": status, "message": message, "simulated_time": t_end,
-            "wall_time": wall, "real_time_factor": t_end / wall if wall > 0 else math.inf,
-            "gravity": sim.gravity, "time_step": dt, "rayleigh_mu": model.mu,
-            "first_mode_period": 2 * math.pi / tank.natural_frequency(1, sim.gravity),
-            "warnings": [message] if message else [],
-            "joint_names": system.joint_names,
-            "parameters": {
-                "urdf": str(system.urdf), "liquid_mode": mode, "q0": q0.tolist(),
-                "v0": v0.tolist(), "joints": {k: asdict(v) for k, v in system.joints.items()},
-                "controller": repr(controller), "tank": asdict(tank),
-                "liquid": asdict(system.liquid), "initial": asdict(initial),
-                "simulation": asdict(sim), "output": asdict(output),
-            },
-        })
+    res = _execute(_Coupled(cm, interp), model, sim, output, y, dt, n_steps, every, progress,
+                   callback)
+    res.summary.update({
+        "joint_names": system.joint_names,
+        "parameters": {
+            "urdf": str(system.urdf), "liquid_mode": mode, "q0": q0.tolist(),
+            "v0": v0.tolist(), "joints": {k: asdict(v) for k, v in system.joints.items()},
+            "controller": repr(controller), "tank": asdict(tank),
+            "liquid": asdict(system.liquid), "initial": asdict(initial),
+            "simulation": asdict(sim), "output": asdict(output),
+        },
+    })
     for key in ("q", "v", "qdd"):
-        rows = rec.rows.get(key, [])
-        res.extra[key] = np.array(rows).reshape(len(rows), n)
+        res.extra[key] = res.extra.get(key, np.zeros(0)).reshape(-1, n)
     if mode == "bem":
         _slope_report(model, res.surface_elevation, res.t, res.summary)
         decay = slosh_decay(res, res.summary["first_mode_period"])
