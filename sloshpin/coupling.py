@@ -96,6 +96,8 @@ class CoupledModel:
         self.friction = friction_limits(system, m_liquid, self.g)
         self.nv = system.nv
         self._rigid = liquid_inertia(liquid, np.full(liquid.n_nodes, liquid.tank.fill))
+        # relaxation time of a sticking joint's velocity, s; run_coupled sets it to 2 dt
+        self.relax = 0.02
         # passive springs and dampers as vectors over v (looked up by name once)
         self._k = np.zeros(self.nv)
         self._rest = np.zeros(self.nv)
@@ -219,9 +221,6 @@ class CoupledModel:
             rhs[i] += fr[i] * np.sign(f[over])
             stuck = stuck[~over]
         return np.linalg.solve(a_mat, rhs)
-
-    # the stick band and relaxation time are set by the time step (see simulate)
-    relax: float = 0.02
 
     def v_eps(self, a_mat: np.ndarray) -> np.ndarray:
         """Stick band per dof: the velocity the friction alone changes in a relaxation time."""

@@ -100,8 +100,6 @@ _MOTION_KEYS = {
 }
 _COMPONENT_TYPES = ("sway", "heave", "pitch", "table")
 
-# Tables of the design that later issues implement: refused with a clear reason.
-_NOT_YET: dict[str, str] = {}
 
 
 @dataclass
@@ -219,9 +217,6 @@ def _read_toml(path: Path) -> dict:
 
 
 def _build(doc: dict, path: Path) -> Scenario:
-    for name, reason in _NOT_YET.items():
-        if name in doc:
-            raise InputError(reason)
     _check_keys(doc, KEYS, "", what="tables")
     tables = {name: _table(doc, name) for name in KEYS}
     if "structure" in doc:

@@ -236,15 +236,6 @@ def load(urdf_path: str | Path, package_dirs: list[str | Path] | None = None) ->
     return System(model, model.createData(), tank_frame, tank, liquid, urdf, dirs)
 
 
-def passive_torque(system: System, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Springs and viscous dampers of ``system.joints``: generalised force, shape (nv,)."""
-    tau = np.zeros(system.nv)
-    for name, el in system.joints.items():
-        i = system.joint_index(name)
-        tau[i] -= el.stiffness * (q[i] - el.rest) + el.damping * v[i]
-    return tau
-
-
 def spring_energy(system: System, q: np.ndarray) -> float:
     """Potential energy of the joint springs, J."""
     e = 0.0

@@ -141,7 +141,6 @@ class MixedProblem:
 
     def __init__(self, infl: Influence, dirichlet_points: np.ndarray, dirichlet_slots: np.ndarray,
                  neumann_slots: np.ndarray, free_points: np.ndarray):
-        self.infl = infl
         self.ds = dirichlet_slots
         # the right-hand side's operators, taken once for the several solves of a stage
         self._g_n = infl.g[:, neumann_slots]
