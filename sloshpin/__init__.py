@@ -6,7 +6,18 @@ frame has its origin at the centre of the tank's bottom, x along the width, z up
 """
 
 from .added_mass import impulsive_added_mass
-from .control import CallableTorque, ConstantTorque, Controller, JointPD, NoTorque
+from .control import (
+    CallableTorque,
+    ComputedTorque,
+    ConstantTorque,
+    Controller,
+    Hold,
+    JointPD,
+    MinimumJerk,
+    NoTorque,
+    Waypoint,
+    payload_model,
+)
 from .liquid.model import Discretisation, Kinematics, PotentialFlowLiquid
 from .motion import Harmonic, Motion, MotionSum, Still, TableMotion, heave, pitch, sway
 from .result import Result
@@ -23,4 +34,5 @@ __all__ = [
     "TableMotion", "Tank", "heave", "impulsive_added_mass", "pitch", "run_prescribed", "sway",
     "Scenario", "load_scenario", "run", "load", "System", "JointElements", "run_coupled",
     "Controller", "NoTorque", "ConstantTorque", "CallableTorque", "JointPD",
+    "ComputedTorque", "MinimumJerk", "Waypoint", "Hold", "payload_model",
 ]
