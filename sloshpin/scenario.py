@@ -76,11 +76,18 @@ KEYS: dict[str, dict[str, str]] = {
                   "pin_friction",
     },
     "controller": {
-        "type": "one of none, constant, pd (default none)",
+        "type": "one of none, constant, pd, computed-torque (default none)",
         "torque": "N or N m per joint, for type = constant",
-        "kp": "N m/rad (or N/m) per joint or one for all, >= 0, for type = pd",
-        "kd": "N m s/rad (or N s/m) per joint or one for all, >= 0, for type = pd",
-        "target": "joint positions held by the pd controller (default q0)",
+        "kp": "one per joint or one for all, >= 0 (default 0): N m/rad (or N/m) for pd, "
+              "1/s^2 for computed-torque",
+        "kd": "one per joint or one for all, >= 0 (default 0): N m s/rad (or N s/m) for pd, "
+              "1/s for computed-torque",
+        "target": "joint positions to hold, m or rad (default q0); excludes waypoints",
+        "target_deg": "the target in degrees, revolute joints only",
+        "waypoints": "[[controller.waypoints]] tables, from q0: q (m or rad) or q_deg, "
+                     "duration (s, > 0), pause (s, >= 0, default 0); minimum-jerk segments",
+        "payload": "true or false (default true): the computed-torque model includes the "
+                   "still liquid as a rigid payload",
     },
     "output": {
         "probes": "m from the left wall, each in [0, tank.width] (default [])",
@@ -281,7 +288,7 @@ def _build_coupled(doc: dict, tables: dict, path: Path) -> Scenario:
         q0 = [math.radians(a) for a in q0]
     v0 = _vector(st, "structure", "v0", n, names)
     mode = _choice(st, "structure", "liquid", ("bem", "frozen", "none"), "bem")
-    controller = _controller(tables["controller"], n, q0)
+    controller = _controller(tables["controller"], system, q0)
     tank = system.tank
     initial = _initial(tables["initial"])
     simulation = _simulation(tables["simulation"])
@@ -299,29 +306,116 @@ def _vector(t: dict, where: str, key: str, n: int, names: str) -> list[float]:
     return [float(x) for x in v]
 
 
-def _controller(t: dict, n: int, q0: list[float]):
-    from .control import ConstantTorque, JointPD, NoTorque
+_CONTROLLER_KEYS = {
+    "none": ("type",),
+    "constant": ("type", "torque"),
+    "pd": ("type", "kp", "kd", "target", "target_deg", "waypoints"),
+    "computed-torque": ("type", "kp", "kd", "target", "target_deg", "waypoints", "payload"),
+}
+_WAYPOINT_KEYS = ("q", "q_deg", "duration", "pause")
 
-    kind = _choice(t, "controller", "type", ("none", "constant", "pd"), "none")
-    allowed = {"none": {"type"}, "constant": {"type", "torque"},
-               "pd": {"type", "kp", "kd", "target"}}[kind]
-    _check_keys(t, allowed, "controller", what=f"keys for type = {kind}")
+
+def _controller(t: dict, system, q0: list[float]):
+    """The [controller] table: torques, PD or computed torque holding a target or following
+    minimum-jerk waypoints from q0."""
+    from .control import (
+        ComputedTorque,
+        ConstantTorque,
+        JointPD,
+        MinimumJerk,
+        NoTorque,
+        Waypoint,
+        payload_model,
+    )
+
+    n = system.nv
+    names = ", ".join(system.joint_names)
+    kind = _choice(t, "controller", "type", tuple(_CONTROLLER_KEYS), "none")
+    _check_keys(t, _CONTROLLER_KEYS[kind], "controller", what=f"keys for type = {kind!r}")
     if kind == "none":
         return NoTorque()
     if kind == "constant":
-        return ConstantTorque(tuple(_vector(t, "controller", "torque", n, f"{n} joints")))
+        return ConstantTorque(tuple(_vector(t, "controller", "torque", n, names)))
+
+    units = {"pd": {"kp": "N m/rad or N/m", "kd": "N m s/rad or N s/m"},
+             "computed-torque": {"kp": "1/s^2", "kd": "1/s"}}[kind]
 
     def gains(key):
         v = t.get(key, 0.0)
         if _is_number(v):
-            v = [float(v)] * n
-        g = _vector({key: v}, "controller", key, n, f"{n} joints")
-        if min(g) < 0:
-            raise InputError(f"controller.{key} must be >= 0, got {v!r}")
-        return g
+            v = [v] * n
+        if not isinstance(v, list) or len(v) != n or not all(_is_number(x) for x in v):
+            raise InputError(f"controller.{key} must be a number or a list of {n} numbers "
+                             f"(joints {names}), >= 0, in {units[key]}; got {t[key]!r}")
+        if not all(math.isfinite(x) and x >= 0 for x in v):
+            raise InputError(f"controller.{key} must be >= 0 ({units[key]}), got {t[key]!r}")
+        return [float(x) for x in v]
 
-    target = _vector(t, "controller", "target", n, f"{n} joints") if "target" in t else q0
-    return JointPD(gains("kp"), gains("kd"), hold=target)
+    kp, kd = gains("kp"), gains("kd")
+    given = [k for k in ("target", "target_deg", "waypoints") if k in t]
+    if len(given) > 1:
+        raise InputError(f"controller.{given[0]} and controller.{given[1]} exclude each "
+                         f"other: hold one target or follow waypoints from q0")
+    reference, hold = None, list(q0)
+    if "target" in t:
+        hold = _vector(t, "controller", "target", n, names)
+    elif "target_deg" in t:
+        _revolute_only(system, "controller.target_deg", "controller.target")
+        hold = [math.radians(a) for a in _vector(t, "controller", "target_deg", n, names)]
+    elif "waypoints" in t:
+        hold = None
+        reference = MinimumJerk(q0, tuple(Waypoint(*w) for w in _waypoints(t, system)))
+    if kind == "pd":
+        return JointPD(kp, kd, reference=reference, hold=hold)
+    payload = _boolean(t, "controller", "payload", True)
+    return ComputedTorque(kp, kd, reference=reference, hold=hold,
+                          model=payload_model(system) if payload else None)
+
+
+def _waypoints(t: dict, system) -> list[tuple[list[float], float, float]]:
+    """controller.waypoints as (q in SI, duration, pause) per waypoint, every key checked."""
+    n = system.nv
+    names = ", ".join(system.joint_names)
+    wps = t["waypoints"]
+    if not isinstance(wps, list) or not wps or not all(isinstance(w, dict) for w in wps):
+        raise InputError(f"controller.waypoints must be a non-empty list of tables "
+                         f"([[controller.waypoints]] with q or q_deg, duration and pause), "
+                         f"got {wps!r}")
+    out = []
+    for i, w in enumerate(wps, start=1):
+        where = f"controller.waypoints[{i}]"
+        _check_keys(w, _WAYPOINT_KEYS, where, what="keys for a waypoint")
+        if ("q" in w) == ("q_deg" in w):
+            raise InputError(f"{where} needs exactly one of q (m or rad, one per joint: "
+                             f"{names}) and q_deg (degrees, revolute joints only)")
+        key = "q" if "q" in w else "q_deg"
+        q = _vector(w, where, key, n, names)
+        if not all(math.isfinite(x) for x in q):
+            raise InputError(f"{where}.{key} must be finite numbers, got {w[key]!r}")
+        if key == "q_deg":
+            _revolute_only(system, f"{where}.q_deg", f"{where}.q")
+            q = [math.radians(a) for a in q]
+        if "duration" not in w:
+            raise InputError(f"{where}.duration is required (s, > 0: the time to move there "
+                             f"from the previous point)")
+        d = w["duration"]
+        if not _is_number(d) or not (math.isfinite(d) and d > 0):
+            raise InputError(f"{where}.duration must be > 0 (s, the time to move there from "
+                             f"the previous point), got {d!r}")
+        p = w.get("pause", 0.0)
+        if not _is_number(p) or not (math.isfinite(p) and p >= 0):
+            raise InputError(f"{where}.pause must be >= 0 (s, the rest at the point before "
+                             f"the next segment; default 0), got {p!r}")
+        out.append((q, float(d), float(p)))
+    return out
+
+
+def _revolute_only(system, key: str, si_key: str) -> None:
+    for j in range(1, system.model.njoints):
+        jm = system.model.joints[j]
+        if jm.nv and not jm.shortname().startswith("JointModelR"):
+            raise InputError(f"{key}: joint {system.model.names[j]!r} is not revolute; give "
+                             f"{si_key} in SI units (m and rad)")
 
 
 def _tank(t: dict) -> Tank:

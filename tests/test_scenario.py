@@ -417,3 +417,141 @@ def test_readme_documents_every_key():
         assert f"[{table}]" in readme, table
         for key in keys:
             assert f"`{key}`" in readme, f"{table}.{key}"
+
+
+# ---------------------------------------------------------------------------- [controller]
+PEND = ROOT / "urdf" / "pendulum_tank.urdf"
+CART = ROOT / "urdf" / "spring_tank.urdf"
+
+
+def coupled(controller: str, urdf: Path = PEND, q0: str = "[0.1]") -> str:
+    return (f'[structure]\nurdf = "{urdf}"\nq0 = {q0}\nliquid = "frozen"\n'
+            f"[simulation]\nduration = 0.3\ndt = 0.002\nelements = 12\ngravity = 9.8\n"
+            f"[controller]\n{controller}")
+
+
+WAYPOINTS_TOML = """
+[[controller.waypoints]]
+q_deg = [20.0]
+duration = 0.15
+pause = 0.05
+[[controller.waypoints]]
+q = [-0.1]
+duration = 0.1
+"""
+
+
+def test_controller_pd_with_waypoints(tmp_path):
+    from sloshpin.control import JointPD, MinimumJerk
+
+    sc = load_scenario(write(tmp_path, coupled('type = "pd"\nkp = 30\nkd = [2.5]\n'
+                                               + WAYPOINTS_TOML)))
+    c = sc.structure.controller
+    assert isinstance(c, JointPD) and isinstance(c.reference, MinimumJerk)
+    assert c.kp.tolist() == [30.0] and c.kd.tolist() == [2.5]
+    tr = c.reference
+    assert tr.start.tolist() == [0.1]  # from q0
+    assert [w.q for w in tr.waypoints] == [(math.radians(20.0),), (-0.1,)]
+    assert [(w.duration, w.pause) for w in tr.waypoints] == [(0.15, 0.05), (0.1, 0.0)]
+    assert tr.end_time == pytest.approx(0.3)
+
+
+def test_controller_holds_target_or_target_deg_or_q0(tmp_path):
+    sc = load_scenario(write(tmp_path, coupled('type = "pd"\nkp = 1\ntarget = [0.25]\n')))
+    assert sc.structure.controller.reference(1.0)[0].tolist() == [0.25]
+    sc = load_scenario(write(tmp_path, coupled('type = "computed-torque"\ntarget_deg = [30]\n')))
+    assert sc.structure.controller.reference(1.0)[0] == pytest.approx([math.radians(30)])
+    sc = load_scenario(write(tmp_path, coupled('type = "pd"\n')))
+    assert sc.structure.controller.reference(1.0)[0].tolist() == [0.1]
+
+
+def test_controller_computed_torque_payload(tmp_path):
+    from sloshpin.control import ComputedTorque
+
+    sc = load_scenario(write(tmp_path, coupled('type = "computed-torque"\nkp = 100\nkd = 20\n'
+                                               + WAYPOINTS_TOML)))
+    c = sc.structure.controller
+    assert isinstance(c, ComputedTorque) and c.kp.tolist() == [100.0]
+    # default payload = true: the structure plus one body, the still liquid's mass
+    model = sc.structure.system.model
+    assert c.model is not None and c.model.nbodies == model.nbodies + 1
+    liquid_mass = sc.structure.system.liquid.mass(sc.structure.system.tank)
+    assert sum(i.mass for i in c.model.inertias) == pytest.approx(
+        sum(i.mass for i in model.inertias) + liquid_mass, rel=1e-14)
+    sc = load_scenario(write(tmp_path, coupled('type = "computed-torque"\npayload = false\n')))
+    assert sc.structure.controller.model is None
+
+
+def test_controller_computed_torque_scenario_tracks_its_waypoints(tmp_path):
+    # liquid frozen and payload in the model: an exact model, the error stays at RK4's level
+    # (measured 2.6e-8 rad; the motion is 0.45 rad)
+    sc = load_scenario(write(tmp_path, coupled('type = "computed-torque"\nkp = 400\nkd = 40\n'
+                                               + WAYPOINTS_TOML)))
+    res = run(sc, progress=False)
+    assert res.status == "completed", res.message
+    q_ref = sc.structure.controller.reference(res.t)[0]
+    assert np.abs(res.q - q_ref).max() < 1e-6
+
+
+@pytest.mark.parametrize("text, expected", [
+    ('type = "p-d"\n', "controller.type must be one of none, constant, pd, computed-torque"),
+    ('type = "pd"\npayload = true\n',
+     "unknown key controller.payload; allowed keys for type = 'pd': kd, kp, target, "
+     "target_deg, type, waypoints"),
+    ('type = "computed-torque"\nkq = 1\n',
+     "unknown key controller.kq; allowed keys for type = 'computed-torque': kd, kp, payload, "
+     "target, target_deg, type, waypoints"),
+    ('type = "computed-torque"\nwaypont = 1\n',
+     "unknown key controller.waypont (did you mean 'waypoints'?)"),
+    ('type = "pd"\nkp = -1\n', "controller.kp must be >= 0 (N m/rad or N/m), got -1"),
+    ('type = "computed-torque"\nkd = [-2]\n', "controller.kd must be >= 0 (1/s), got [-2]"),
+    ('type = "computed-torque"\nkp = [1, 2]\n',
+     "controller.kp must be a number or a list of 1 numbers (joints pivot), >= 0, in 1/s^2"),
+    ('type = "pd"\nkd = "high"\n', "controller.kd must be a number or a list of 1 numbers"),
+    ('type = "computed-torque"\npayload = 1\n', "controller.payload must be true or false"),
+    ('type = "pd"\ntarget = [0.2]\ntarget_deg = [10]\n',
+     "controller.target and controller.target_deg exclude each other"),
+    ('type = "pd"\ntarget = [0.2]\n' + WAYPOINTS_TOML,
+     "controller.target and controller.waypoints exclude each other"),
+    ('type = "pd"\ntarget = [0.2, 0.3]\n', "controller.target must be a list of 1 numbers"),
+    ('type = "pd"\nwaypoints = []\n', "controller.waypoints must be a non-empty list of tables"),
+    ('type = "pd"\nwaypoints = [1.0]\n', "controller.waypoints must be a non-empty list"),
+    ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 1\n'
+     '[[controller.waypoints]]\nq = [0]\nduration = -1\n',
+     "controller.waypoints[2].duration must be > 0 (s, the time to move there from the "
+     "previous point), got -1"),
+    ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 0\n',
+     "controller.waypoints[1].duration must be > 0"),
+    ('type = "pd"\n[[controller.waypoints]]\nq = [1]\n',
+     "controller.waypoints[1].duration is required (s, > 0"),
+    ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = "1"\n',
+     "controller.waypoints[1].duration must be > 0"),
+    ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 1\npause = -0.5\n',
+     "controller.waypoints[1].pause must be >= 0 (s, the rest at the point before the next "
+     "segment; default 0), got -0.5"),
+    ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nq_deg = [1]\nduration = 1\n',
+     "controller.waypoints[1] needs exactly one of q (m or rad, one per joint: pivot) and "
+     "q_deg"),
+    ('type = "pd"\n[[controller.waypoints]]\nduration = 1\n',
+     "controller.waypoints[1] needs exactly one of q"),
+    ('type = "pd"\n[[controller.waypoints]]\nq = [1, 2]\nduration = 1\n',
+     "controller.waypoints[1].q must be a list of 1 numbers (joints pivot), got [1, 2]"),
+    ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 1\nspeed = 2\n',
+     "unknown key controller.waypoints[1].speed; allowed keys for a waypoint: duration, "
+     "pause, q, q_deg"),
+    ('type = "constant"\ntorque = [1]\nkp = 1\n',
+     "unknown key controller.kp; allowed keys for type = 'constant': torque, type"),
+])
+def test_controller_errors_name_the_key_and_the_range(tmp_path, text, expected):
+    msg = error_of(tmp_path, TANK + coupled(text))
+    assert expected in msg, msg
+
+
+def test_controller_degrees_need_revolute_joints(tmp_path):
+    msg = error_of(tmp_path, TANK + coupled('type = "pd"\ntarget_deg = [3]\n', urdf=CART))
+    assert "controller.target_deg: joint 'slider' is not revolute; give controller.target " \
+        "in SI units" in msg, msg
+    msg = error_of(tmp_path, TANK + coupled(
+        'type = "pd"\n[[controller.waypoints]]\nq_deg = [3]\nduration = 1\n', urdf=CART))
+    assert "controller.waypoints[1].q_deg: joint 'slider' is not revolute; give " \
+        "controller.waypoints[1].q in SI units" in msg, msg
