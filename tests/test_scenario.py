@@ -484,7 +484,7 @@ def test_controller_computed_torque_payload(tmp_path):
 
 def test_controller_computed_torque_scenario_tracks_its_waypoints(tmp_path):
     # liquid frozen and payload in the model: an exact model, the error stays at RK4's level
-    # (measured 2.6e-8 rad; the motion is 0.45 rad)
+    # (measured 6.7e-8 rad at dt = 2 ms; the motion spans 0.45 rad)
     sc = load_scenario(write(tmp_path, coupled('type = "computed-torque"\nkp = 400\nkd = 40\n'
                                                + WAYPOINTS_TOML)))
     res = run(sc, progress=False)
