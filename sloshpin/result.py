@@ -124,6 +124,17 @@ class Result:
 
         return plot_result(self, directory, show=show)
 
+    def to_html(self, path: str | Path, light: bool = False,
+                max_frames: int | None = None) -> Path:
+        """Write a self-contained HTML animation of the run; see :func:`sloshpin.html.to_html`.
+
+        ``light=True`` draws a structure's collision geometry and at most 25 frames per
+        simulated second; ``max_frames`` caps the frame count. Returns the path written.
+        """
+        from .html import to_html
+
+        return to_html(self, path, light=light, max_frames=max_frames)
+
 
 def _jsonable(v):
     if isinstance(v, dict):
