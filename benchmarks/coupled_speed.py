@@ -1,11 +1,12 @@
-"""Speed of coupled runs: the spring-tank and pendulum demos, on one core.
+"""Speed of coupled runs: the spring-tank, pendulum, UR5 and Panda carry demos, on one core.
 
-Prints each demo's real-time factor (simulated seconds per wall-clock second, over a
-shortened run), and the split of one coupled stage between the liquid (BEM with the wrench
+Prints each demo's real-time factor (simulated seconds per wall-clock second, over the first
+DURATION seconds, or the whole demo if shorter), one coupled stage against one LU of a matrix
+the size of the BEM's, and the split of one coupled stage between the liquid (BEM with the wrench
 W0 + H a) and the structure side (Pinocchio's M, b, J and drifts, and the n x n solve), with
 the Pinocchio calls alone.
 
-Usage: python benchmarks/coupled_speed.py [--duration S]
+Usage: python benchmarks/coupled_speed.py [--duration S] [--demos NAME ...]
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import time
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg import lu_factor
 from threadpoolctl import threadpool_limits
 
 import sloshpin as sp
@@ -33,8 +35,9 @@ def median_time(fn, repeat: int = 300) -> float:
     return float(np.median(ts))
 
 
-def stage_split(sc: sp.Scenario) -> tuple[float, float, float]:
-    """(coupled stage, liquid part, Pinocchio calls) times, s, at the scenario's start."""
+def stage_split(sc: sp.Scenario) -> tuple[float, float, float, float]:
+    """(coupled stage, liquid part, Pinocchio calls, one LU) times, s, at the scenario's
+    start; the LU is of a dense matrix the size of the BEM's."""
     st = sc.structure
     system = st.system
     liq = PotentialFlowLiquid(system.tank, system.liquid, sc.simulation.gravity,
@@ -61,24 +64,37 @@ def stage_split(sc: sp.Scenario) -> tuple[float, float, float]:
         t_stage = median_time(lambda: cm.evaluate(0.0, y))
         t_liquid = median_time(lambda: liq.evaluate(yl, kin, wrench=True, energy=False))
         t_pin = median_time(pinocchio_calls)
-    return t_stage, t_liquid, t_pin
+        m = liq.mesh.topology.n_points
+        a = np.random.default_rng(0).standard_normal((m, m)) + m * np.eye(m)
+        t_lu = median_time(lambda: lu_factor(a, check_finite=False))
+    return t_stage, t_liquid, t_pin, t_lu
+
+
+def liq_size(sc: sp.Scenario) -> int:
+    liq = PotentialFlowLiquid(sc.tank, sc.liquid, sc.simulation.gravity,
+                              Discretisation(elements=sc.simulation.elements))
+    return liq.mesh.topology.n_points
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--duration", type=float, default=3.0, help="simulated s per demo")
+    ap.add_argument("--duration", type=float, default=3.5, help="simulated s per demo")
+    ap.add_argument("--demos", nargs="+", metavar="NAME",
+                    default=["spring-tank", "pendulum", "ur5-carry", "panda-carry"])
     args = ap.parse_args()
-    for name in ("spring-tank", "pendulum"):
+    for name in args.demos:
         sc = sp.load_scenario(demo_path(name))
         sim = sc.simulation
-        sc.simulation = sp.Simulation(**{**sim.__dict__, "duration": args.duration})
+        duration = min(args.duration, sim.duration)
+        sc.simulation = sp.Simulation(**{**sim.__dict__, "duration": duration})
         res = sp.run(sc, progress=False)
-        t_stage, t_liquid, t_pin = stage_split(sc)
+        t_stage, t_liquid, t_pin, t_lu = stage_split(sc)
         other = t_stage - t_liquid
         print(f"{name}: {res.status} over {res.t[-1]:.2f} s, dt = "
               f"{res.summary['time_step'] * 1e3:.2f} ms, N = {sim.elements}")
         print(f"  real-time factor:            {res.summary['real_time_factor']:7.2f}")
-        print(f"  one coupled stage:           {t_stage * 1e6:7.0f} us")
+        print(f"  one coupled stage:           {t_stage * 1e6:7.0f} us "
+              f"= {t_stage / t_lu:.1f} LU of {liq_size(sc)} x {liq_size(sc)}")
         print(f"    liquid (BEM + wrench):     {t_liquid * 1e6:7.0f} us "
               f"({100 * t_liquid / t_stage:.0f} %)")
         print(f"    structure side, all:       {other * 1e6:7.0f} us "

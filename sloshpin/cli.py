@@ -24,8 +24,9 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``sloshpin`` command."""
     parser = argparse.ArgumentParser(
         prog="sloshpin",
-        description="Nonlinear 2D sloshing in a rectangular tank with prescribed motion "
-                    "(potential-flow BEM after Ortiz & Barhorst).",
+        description="Nonlinear 2D sloshing in a rectangular tank, moved by a prescribed "
+                    "motion or carried by a URDF structure whose motion is computed with "
+                    "the liquid's (potential-flow BEM after Ortiz & Barhorst).",
         epilog="Exit status: 0 completed, 1 the run broke down (results up to then are "
                "written), 2 bad input.")
     parser.add_argument("--version", action="version", version=f"sloshpin {__version__}")
@@ -33,7 +34,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p_run = sub.add_parser("run", help="run a scenario file",
                            description="Run a scenario file; write DIR/result.npz, "
-                                       "DIR/summary.json and PNG plots.")
+                                       "DIR/summary.json, PNG plots and, on request, "
+                                       "DIR/animation.html.")
     p_run.add_argument("scenario", metavar="SCENARIO.toml", help="the scenario file")
     _add_output_options(p_run)
     p_run.set_defaults(subparser=p_run)  # for usage errors that show this command's usage
@@ -55,6 +57,12 @@ def _add_output_options(p: argparse.ArgumentParser) -> None:
                    help="no progress bar and no final line (errors are still printed)")
     p.add_argument("--no-plots", action="store_true",
                    help="do not write PNG plots, whatever [output] plots says")
+    p.add_argument("--html", action="store_true",
+                   help="also write DIR/animation.html, a self-contained animation that "
+                        "opens offline in any browser (as [output] html = true)")
+    p.add_argument("--light", action="store_true",
+                   help="with --html: a lighter file (collision meshes drawn, at most "
+                        "25 frames per second), as [output] html_light = true")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -70,7 +78,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         path = demo_path(args.name) if args.command == "demo" else Path(args.scenario)
         scenario = load_scenario(path)
-        return _run(scenario, args.out, quiet=args.quiet, plots=not args.no_plots)
+        out = scenario.output
+        html = args.html or args.light or out.html
+        return _run(scenario, args.out, quiet=args.quiet, plots=not args.no_plots,
+                    html=html, light=args.light or out.html_light)
     except InputError as e:
         return _fail(str(e), EXIT_INPUT)
     except KeyboardInterrupt:
@@ -79,11 +90,12 @@ def main(argv: list[str] | None = None) -> int:
 
 def _list_demos() -> None:
     for name in demo_names():
-        print(f"{name:10s} {demo_description(name)}")
+        print(f"{name:12s} {demo_description(name)}")
 
 
-def _run(scenario: Scenario, out: Path, quiet: bool, plots: bool) -> int:
-    """Run, save, plot and report; returns the exit status."""
+def _run(scenario: Scenario, out: Path, quiet: bool, plots: bool, html: bool = False,
+         light: bool = False) -> int:
+    """Run, save, plot, animate and report; returns the exit status."""
     _check_writable(out)
     # a progress bar only where someone watches: not in logs or pipes
     result = run(scenario, progress=not quiet and sys.stderr.isatty())
@@ -91,6 +103,8 @@ def _run(scenario: Scenario, out: Path, quiet: bool, plots: bool) -> int:
         result.save(out)
         if plots and scenario.output.plots:
             result.plot(out)
+        if html:
+            result.to_html(out / "animation.html", light=light)
     except OSError as e:
         return _fail(f"cannot write the results to {out}: {e.strerror or e}", EXIT_INPUT)
     if result.status == "breakdown":

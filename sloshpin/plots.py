@@ -41,6 +41,8 @@ def plot_result(result: Result, directory: str | Path | None = None,
     }
     if "q" in result.extra:
         figures["joints.png"] = _joints(result, show)
+    if "q_ref" in result.extra:
+        figures["tracking.png"] = _tracking(result, show)
     if "spring_cart" in result.summary:
         figures["housner.png"] = _housner(result, show)
     written = []
@@ -141,9 +143,12 @@ def _viridis(n: int) -> list:
 
 
 def _wrench(result: Result, show: bool) -> Figure:
-    """(c) force (fx, fz) and moment (my) of the liquid on the tank, in the tank frame."""
-    fig, axes = _figure(show, rows=3, height=7.0)
+    """(c) force (fx, fz) and moment (my) of the liquid on the tank, in the tank frame; also
+    fy, mx and mz when the tank's motion left its x-z plane."""
     parts = [(0, "fx (N)", "C0"), (2, "fz (N)", "C1"), (4, "my (N m)", "C2")]
+    if np.any(np.abs(result.wrench[:, [1, 3, 5]]) > 1e-9):
+        parts += [(1, "fy (N)", "C3"), (3, "mx (N m)", "C4"), (5, "mz (N m)", "C5")]
+    fig, axes = _figure(show, rows=len(parts), height=2.3 * len(parts) + 0.1)
     for ax, (col, label, colour) in zip(axes, parts, strict=True):
         ax.plot(result.t, result.wrench[:, col], color=colour)
         ax.set_ylabel(label)
@@ -162,6 +167,27 @@ def _joints(result: Result, show: bool) -> Figure:
     ax_q.set(ylabel="q (m or rad)", title="Joint positions and velocities")
     ax_v.set(xlabel=_time_label(result), ylabel="v (m/s or rad/s)")
     ax_q.legend(loc="best", fontsize="small")
+    return fig
+
+
+def _tracking(result: Result, show: bool) -> Figure:
+    """(f) joint positions against their reference, and the tracking error q - q_ref."""
+    fig, (ax_q, ax_e) = _figure(show, rows=2, height=6.0)
+    names = result.summary.get("joint_names") or [f"q{i}" for i in range(result.q.shape[1])]
+    q, q_ref = result.q, result.extra["q_ref"]
+    for i, name in enumerate(names):
+        line, = ax_q.plot(result.t, q[:, i], label=name)
+        ax_q.plot(result.t, q_ref[:, i], color=line.get_color(), ls="--", lw=1.0)
+        ax_e.plot(result.t, 1e3 * (q[:, i] - q_ref[:, i]), color=line.get_color())
+    ax_q.set(ylabel="q (m or rad)",
+             title="Joints (solid) and their reference (dashed); tracking error below")
+    ax_e.set(xlabel=_time_label(result), ylabel="q - q_ref (mm or mrad)")
+    ax_q.legend(loc="best", fontsize="small")
+    track = result.summary.get("tracking")
+    if track:
+        ax_e.set_title(f"largest joint error {1e3 * track['max_joint_error']:.3g} mrad (or mm);"
+                       f" tank position error up to {1e3 * track['max_tank_position_error']:.3g}"
+                       f" mm", fontsize="small")
     return fig
 
 

@@ -93,6 +93,9 @@ KEYS: dict[str, dict[str, str]] = {
         "probes": "m from the left wall, each in [0, tank.width] (default [])",
         "sample_interval": "s, > 0 (default about 0.02)",
         "plots": "write PNG plots from the CLI (default true)",
+        "html": "write DIR/animation.html from the CLI (default false; --html)",
+        "html_light": "a lighter animation: collision meshes, at most 25 frames/s "
+                      "(default false; --light)",
     },
 }
 
@@ -535,9 +538,6 @@ def _simulation(t: dict) -> Simulation:
 
 
 def _output(t: dict, tank: Tank) -> Output:
-    if "html" in t:  # in the design, for a later issue
-        raise InputError("the HTML animation export (output.html) is not available yet in "
-                         "this version of sloshpin")
     _check_keys(t, KEYS["output"], "output")
     probes = t.get("probes", [])
     if not isinstance(probes, list) or not all(_is_number(p) for p in probes):
@@ -550,7 +550,9 @@ def _output(t: dict, tank: Tank) -> Output:
     d = Output()
     return Output(probes=tuple(float(p) for p in probes),
                   sample_interval=_number(t, "output", "sample_interval", d.sample_interval),
-                  plots=_boolean(t, "output", "plots", d.plots))
+                  plots=_boolean(t, "output", "plots", d.plots),
+                  html=_boolean(t, "output", "html", d.html),
+                  html_light=_boolean(t, "output", "html_light", d.html_light))
 
 
 # ---------------------------------------------------------------------------- key checks

@@ -128,11 +128,15 @@ class Output:
         sample_interval: s between recorded samples; None: about 0.02 s (a whole number of
             time steps).
         plots: write PNG plots when saving from the CLI.
+        html: write DIR/animation.html when saving from the CLI.
+        html_light: make that file lighter (collision meshes, at most 25 frames/s).
     """
 
     probes: tuple[float, ...] = ()
     sample_interval: float | None = None
     plots: bool = True
+    html: bool = False
+    html_light: bool = False
 
     def __post_init__(self) -> None:
         try:
@@ -157,6 +161,9 @@ class _Prescribed:
         self.model, self.motion, self.interp = model, motion, interp
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        cached = _cached_rates(self, t, y)
+        if cached is not None:
+            return cached
         pose, vel, _ = self.motion.kinematics(t)
         return self.model.evaluate(y, Kinematics.from_pose(pose, vel)).rates
 
@@ -170,6 +177,7 @@ class _Prescribed:
         pose, vel, acc = self.motion.kinematics(t)
         kin = Kinematics.from_pose(pose, vel)
         ev = self.model.evaluate(y, kin, wrench=True)
+        self._row = (t, y, ev.rates)
         w = ev.w0 + ev.h @ acceleration_in_tank(pose, acc)
         xi, _ = self.model.split(y)
         return {
@@ -180,6 +188,19 @@ class _Prescribed:
             "volume": ev.volume,
             "tank_pose": np.asarray(pose, float).copy(),
         }
+
+
+def _cached_rates(problem, t: float, y: np.ndarray) -> np.ndarray | None:
+    """The rates a sample row already computed at this (t, y), else None.
+
+    A sample at t is followed by the next step's first stage at the same t and the same
+    state object: the row's full evaluation serves both (one BEM solve fewer per sample).
+    """
+    row = getattr(problem, "_row", None)
+    if row is not None and row[0] == t and row[1] is y:
+        problem._row = None
+        return row[2]
+    return None
 
 
 @dataclass
@@ -284,6 +305,7 @@ def _execute(problem, model: PotentialFlowLiquid, sim: Simulation, output: Outpu
     """
     tank = model.tank
     rec = _Recorder(problem)
+    model.load_kernel()
     wall0 = time.perf_counter()
     # The BEM matrices are small (~100 x 100): threaded BLAS only adds overhead there, and
     # on a busy machine a great deal of it. Limited for this run only.
@@ -365,7 +387,12 @@ class _Coupled:
         self.n = 2 * cm.nv
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        st = self.cm.evaluate(t, y)
+        cached = _cached_rates(self, t, y)
+        if cached is not None:
+            return cached
+        return self._rates(self.cm.evaluate(t, y), y)
+
+    def _rates(self, st, y: np.ndarray) -> np.ndarray:
         parts = [y[self.n // 2:self.n], st.qdd]
         if st.liquid_rates is not None:
             parts.append(st.liquid_rates)
@@ -384,6 +411,7 @@ class _Coupled:
 
     def row(self, t: float, y: np.ndarray) -> dict:
         st = self.cm.evaluate(t, y, energy=True)
+        self._row = (t, y, self._rates(st, y))
         nv = self.cm.nv
         if self.cm.has_liquid_state:
             xi = self.model.split(y[self.n:])[0].copy()
@@ -479,7 +507,22 @@ def run_coupled(system, q0=None, v0=None, mode: str = "bem", controller=None,
     cart = _spring_cart(system, cm, q0)
     if cart is not None:
         res.summary["spring_cart"] = cart
+    _motion_reports(system, controller, res, sim.gravity)
     return res
+
+
+def _motion_reports(system, controller, res: Result, gravity: float) -> None:
+    """Add planar_motion (and, for a controller with a reference, tracking and q_ref)."""
+    from .reports import planar_motion, tracking
+
+    q, v, qdd = (res.extra[k] for k in ("q", "v", "qdd"))
+    planar = planar_motion(system, q, v, qdd, gravity, 0.5 * system.tank.width)
+    if planar is not None:
+        res.summary["planar_motion_error"] = planar["planar_motion_error"]
+        res.summary["planar_motion"] = planar
+    reference = getattr(controller, "reference", None)
+    if reference is not None and len(res.t):
+        res.summary["tracking"], res.extra["q_ref"] = tracking(system, reference, res.t, q)
 
 
 def slosh_decay(result: Result, period: float) -> dict | None:

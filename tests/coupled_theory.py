@@ -121,7 +121,9 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 import scipy.linalg
+import scipy.signal
 
 try:  # multi-threaded BLAS is many times slower on these small dense eigenproblems
     from threadpoolctl import threadpool_limits
@@ -601,3 +603,47 @@ def liquid_loads(resp: Response) -> dict[str, np.ndarray]:
     f_x = -lq.m_0 * eff - s_x * th_dd + resp.x @ lq.k_n
     m_o = -s_x * eff - j_o * th_dd + resp.x @ (lq.k_n * d - lq.m_n * g)
     return {"F_x": f_x, "M_O": m_o, "f_x": f_x, "m_y": -m_o + lq.h * f_x}
+
+
+def forced_wall_elevation(system, res, g: float = G, initial_tilt: float = 0.0):
+    """Wall elevations of the linear modal equations (PHYSICS.md 2, as slosh-mass equations
+    x_n'' + mu x_n' + omega_n^2 x_n = (g_T - a_O)_x + d_n alpha_y) driven by the run's own
+    tank motion: a_O the classical acceleration of O (the still surface's centre), g_T the
+    gravity, both in T. Inputs linear between samples (exact for that input).
+
+    ``initial_tilt``: the tank's tilt at t = 0 (rad, counter-clockwise about -y as the
+    formulas take it) under a surface level in the world; 0 for a surface flat in T.
+    Returns (t, elevation at the left and right walls, shape (T, 2)).
+    """
+    tank = system.tank
+    model = pin.Model(system.model)
+    model.gravity = pin.Motion(np.array([0.0, 0.0, -g]), np.zeros(3))
+    f = system.model.frames[system.tank_frame]
+    o = model.addFrame(pin.Frame("O", f.parentJoint, system.tank_frame,
+                                 f.placement * pin.SE3(np.eye(3), np.array([0, 0, tank.fill])),
+                                 pin.FrameType.OP_FRAME), False)
+    data = model.createData()
+    # lsim needs equal steps: the run's last sample (at the end time) may be closer
+    t = res.t
+    m = 1 + int(np.flatnonzero(np.abs(np.diff(t) - (t[1] - t[0])) > 1e-9 * t[1]).min(
+        initial=t.size - 1))
+    t = t[:m]
+    u = np.zeros((m, 2))
+    for k, (q, v, a) in enumerate(zip(res.q[:m], res.v[:m], res.extra["qdd"][:m],
+                                      strict=True)):
+        pin.forwardKinematics(model, data, q, v, a)
+        pin.updateFramePlacements(model, data)
+        acc = pin.getFrameClassicalAcceleration(model, data, o, pin.LOCAL)
+        g_t = data.oMf[o].rotation.T @ np.array([0.0, 0.0, -g])
+        u[k] = g_t[0] - acc.linear[0], acc.angular[1]
+    lq = equivalent_model(tank.width, tank.fill, tank.depth, system.liquid.density, g,
+                          n_modes=20)
+    mu, n = lq.mu(system.liquid.damping), lq.n_modes
+    a_mat = np.block([[np.zeros((n, n)), np.eye(n)],
+                      [-np.diag(lq.omega ** 2), -mu * np.eye(n)]])
+    b_mat = np.vstack([np.zeros((n, 2)), np.column_stack([np.ones(n), lq.d_n])])
+    walls = np.sin(np.outer(lq.kappa, [-0.5 * tank.width, 0.5 * tank.width])) / lq.c_n[:, None]
+    c_mat = np.hstack([walls.T, np.zeros((2, n))])
+    x0 = np.concatenate([-g * initial_tilt / lq.omega ** 2, np.zeros(n)])   # level start
+    _, y, _ = scipy.signal.lsim((a_mat, b_mat, c_mat, np.zeros((2, 2))), u, t, X0=x0)
+    return t, y

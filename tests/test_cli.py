@@ -157,7 +157,7 @@ def test_demo_list_version_and_help(capsys):
     assert main(["demo", "--list"]) == 0
     out = capsys.readouterr().out
     names = [line.split()[0] for line in out.splitlines()]
-    assert names == ["pendulum", "pitch", "spring-tank", "sway"], out
+    assert names == ["panda-carry", "pendulum", "pitch", "spring-tank", "sway", "ur5-carry"], out
     assert "Prescribed sway: Fig. 5 of Ortiz" in out and "spring-mounted cart" in out
     for args in (["--version"], ["--help"]):
         with pytest.raises(SystemExit) as e:
@@ -177,4 +177,4 @@ def test_usage_errors_exit_2(tmp_path, capsys):
     assert e.value.code == 2 and "--list" in capsys.readouterr().err
     assert main(["demo", "nosuch", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
-    assert "unknown demo 'nosuch'; available demos: pendulum, pitch, spring-tank, sway" in err
+    assert "unknown demo 'nosuch'; available demos: panda-carry, pendulum, pitch, spring-tank, sway, ur5-carry" in err

@@ -64,9 +64,7 @@ from dataclasses import replace
 
 import coupled_theory as ct
 import numpy as np
-import pinocchio as pin
 import pytest
-import scipy.signal
 from test_structure import CART, PEND
 
 import sloshpin
@@ -291,46 +289,6 @@ def paper_pendulum():
     return st.system, res
 
 
-def _linear_forced_wall_elevation(system, res):
-    """Wall elevations of the linear modal equations (PHYSICS.md 2, as slosh-mass equations
-    x_n'' + mu x_n' + omega_n^2 x_n = (g_T - a_O)_x + d_n alpha_y) driven by the run's own
-    tank motion: a_O the classical acceleration of O (the still surface's centre), g_T the
-    gravity, both in T. Inputs linear between samples (exact for that input)."""
-    tank = system.tank
-    model = pin.Model(system.model)
-    model.gravity = pin.Motion(np.array([0.0, 0.0, -G]), np.zeros(3))
-    f = system.model.frames[system.tank_frame]
-    o = model.addFrame(pin.Frame("O", f.parentJoint, system.tank_frame,
-                                 f.placement * pin.SE3(np.eye(3), np.array([0, 0, tank.fill])),
-                                 pin.FrameType.OP_FRAME), False)
-    data = model.createData()
-    # lsim needs equal steps: the run's last sample (at the end time) may be closer
-    t = res.t
-    m = 1 + int(np.flatnonzero(np.abs(np.diff(t) - (t[1] - t[0])) > 1e-9 * t[1]).min(
-        initial=t.size - 1))
-    t = t[:m]
-    u = np.zeros((m, 2))
-    for k, (q, v, a) in enumerate(zip(res.q[:m], res.v[:m], res.extra["qdd"][:m],
-                                      strict=True)):
-        pin.forwardKinematics(model, data, q, v, a)
-        pin.updateFramePlacements(model, data)
-        acc = pin.getFrameClassicalAcceleration(model, data, o, pin.LOCAL)
-        g_t = data.oMf[o].rotation.T @ np.array([0.0, 0.0, -G])
-        u[k] = g_t[0] - acc.linear[0], acc.angular[1]
-    lq = ct.equivalent_model(tank.width, tank.fill, tank.depth, system.liquid.density, G,
-                             n_modes=20)
-    mu, n = lq.mu(system.liquid.damping), lq.n_modes
-    a_mat = np.block([[np.zeros((n, n)), np.eye(n)],
-                      [-np.diag(lq.omega ** 2), -mu * np.eye(n)]])
-    b_mat = np.vstack([np.zeros((n, 2)), np.column_stack([np.ones(n), lq.d_n])])
-    walls = np.sin(np.outer(lq.kappa, [-0.5 * tank.width, 0.5 * tank.width])) / lq.c_n[:, None]
-    c_mat = np.hstack([walls.T, np.zeros((2, n))])
-    theta0 = -float(res.q[0, 0])                            # formula tilt (CCW) = -q
-    x0 = np.concatenate([-G * theta0 / lq.omega ** 2, np.zeros(n)])   # level start
-    _, y, _ = scipy.signal.lsim((a_mat, b_mat, c_mat, np.zeros((2, 2))), u, t, X0=x0)
-    return t, y
-
-
 def test_paper_pendulum_runs_and_the_slosh_decays(paper_pendulum):
     system, res = paper_pendulum
     assert res.status == "completed", res.message
@@ -350,7 +308,7 @@ def test_paper_pendulum_runs_and_the_slosh_decays(paper_pendulum):
     assert peak(4.0, 5.0) < 0.10 * first
     assert peak(9.0, 10.0) < peak(4.0, 5.0)
     # what is left is forced by the swinging, not free slosh
-    t_lin, eta_lin = _linear_forced_wall_elevation(system, res)
+    t_lin, eta_lin = ct.forced_wall_elevation(system, res, G, -float(res.q[0, 0]))
     assert t_lin[-1] > 9.9
     resid = np.full_like(eta, np.nan)
     resid[:t_lin.size] = eta[:t_lin.size] - eta_lin

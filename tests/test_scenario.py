@@ -258,8 +258,18 @@ def test_structure_errors_and_later_features_are_refused_plainly(tmp_path):
     assert "[motion] and [structure] exclude each other" in msg
     msg = error_of(tmp_path, TANK + '[controller]\ntype = "pd"\n')
     assert "[controller] needs a [structure]" in msg
-    msg = error_of(tmp_path, TANK + "[output]\nhtml = true\n")
-    assert "output.html" in msg and "not available yet" in msg
+    msg = error_of(tmp_path, TANK + '[output]\nhtml = "yes"\n')
+    assert "output.html" in msg and "true or false" in msg
+
+
+def test_output_html_keys(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(TANK + "[output]\nhtml = true\nhtml_light = true\n")
+    out = load_scenario(path).output
+    assert out.html and out.html_light
+    path.write_text(TANK)
+    out = load_scenario(path).output
+    assert not out.html and not out.html_light
 
 
 def test_motion_type_and_its_keys(tmp_path):

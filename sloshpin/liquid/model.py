@@ -222,6 +222,12 @@ class PotentialFlowLiquid:
             raise InputError(f"initial.velocity must be 'with-tank' or 'rest', got {velocity!r}")
         return np.concatenate([xi, phi])
 
+    def load_kernel(self) -> None:
+        """Load the compiled BEM kernel now (about a second from numba's cache, the first
+        time in a process), so that it is not charged to the first time step."""
+        slot_xy = self.mesh.slot_coordinates(np.full(self.x.size, self.tank.fill))
+        assemble(self.mesh.topology, slot_xy, self.mesh.point_coordinates(slot_xy))
+
     def smooth(self, y: np.ndarray) -> np.ndarray:
         """Apply the paper's smoothing to xi and Phi, keeping the volume."""
         xi, phi = self.split(y)
