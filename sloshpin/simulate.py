@@ -20,6 +20,8 @@ from .result import Result
 from .tank import InputError, Liquid, Tank, check_positive, check_range
 
 METHODS = ("rk4", "RK45", "DOP853", "Radau", "BDF", "LSODA")
+# planar_motion_error above which the summary warns that the model's 2D premise is strained
+PLANAR_WARNING = 0.2
 
 
 @dataclass(frozen=True)
@@ -518,8 +520,15 @@ def _motion_reports(system, controller, res: Result, gravity: float) -> None:
     q, v, qdd = (res.extra[k] for k in ("q", "v", "qdd"))
     planar = planar_motion(system, q, v, qdd, gravity, 0.5 * system.tank.width)
     if planar is not None:
-        res.summary["planar_motion_error"] = planar["planar_motion_error"]
+        err = planar["planar_motion_error"]
+        res.summary["planar_motion_error"] = err
         res.summary["planar_motion"] = planar
+        if err is not None and err > PLANAR_WARNING:
+            res.summary["warnings"].append(
+                f"the tank's motion left its x-z plane (planar_motion_error = {err:.2f}: the "
+                f"out-of-plane accelerations are {100 * err:.0f} % of the in-plane ones): that "
+                f"part moves the liquid as a rigid body; sloshing across the tank's depth is "
+                f"not modelled")
     reference = getattr(controller, "reference", None)
     if reference is not None and len(res.t):
         res.summary["tracking"], res.extra["q_ref"] = tracking(system, reference, res.t, q)

@@ -177,4 +177,5 @@ def test_usage_errors_exit_2(tmp_path, capsys):
     assert e.value.code == 2 and "--list" in capsys.readouterr().err
     assert main(["demo", "nosuch", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
-    assert "unknown demo 'nosuch'; available demos: panda-carry, pendulum, pitch, spring-tank, sway, ur5-carry" in err
+    assert ("unknown demo 'nosuch'; available demos: panda-carry, pendulum, pitch, "
+            "spring-tank, sway, ur5-carry") in err
