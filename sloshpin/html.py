@@ -19,6 +19,7 @@ The scene (world z up, SI units):
 
 from __future__ import annotations
 
+import base64
 import math
 from pathlib import Path
 
@@ -28,7 +29,6 @@ import numpy as np
 import umsgpack
 from meshcat.animation import Animation
 from meshcat.servers.tree import SceneTree, find_node, walk
-from meshcat.servers.zmqserver import VIEWER_ROOT, create_command
 
 from .tank import InputError
 
@@ -102,10 +102,24 @@ class Recorder:
                 commands.append(create_command(node.transform))
             if node.animation is not None:
                 commands.append(create_command(node.animation))
-        with open(Path(VIEWER_ROOT) / "main.min.js", encoding="utf-8") as f:
+        with open(VIEWER_ROOT / "main.min.js", encoding="utf-8") as f:
             js = f.read()
         # the template of meshcat.servers.zmqserver's get_scene, unchanged
         return _PAGE.format(mainminjs=js, commands="".join(commands))
+
+
+# meshcat.servers.zmqserver's page and command templates, copied: importing that module
+# pulls in tornado and zmq's deprecated event loop, which the recorder does not need.
+VIEWER_ROOT = Path(meshcat.__file__).parent / "viewer" / "dist"
+
+
+def create_command(data: bytes) -> str:
+    """One scene command (msgpack bytes) as the JavaScript that replays it in the page."""
+    return """
+fetch("data:application/octet-binary;base64,{}")
+    .then(res => res.arrayBuffer())
+    .then(buffer => viewer.handle_command_bytearray(new Uint8Array(buffer)));
+    """.format(base64.b64encode(data).decode("utf-8"))
 
 
 _PAGE = """
