@@ -184,7 +184,6 @@ def test_liquid_moves_between_frames(tmp_path):
 
 
 # ------------------------------------------------------------------------------ UR5
-@pytest.mark.skipif(not UR5_URDF.is_file(), reason=f"{UR5_URDF} not written yet")
 def test_ur5_light_and_full(tmp_path):
     system = sloshpin.load(UR5_URDF)
     q0 = [0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0]
@@ -196,8 +195,34 @@ def test_ur5_light_and_full(tmp_path):
     assert full.stat().st_size > light.stat().st_size
     for page in (light, full):
         assert_self_contained(page)
-    # the full page (DAE visuals) is drawn in the ur5-carry demo's test
-    check_drawn(screenshot(light))
+    # the full page (DAE visuals) is drawn in the ur5-carry demo's test; here it must draw
+    # the arm where the collision meshes are: the two silhouettes overlap (IoU measured
+    # 0.87; 0.66 when meshcat merged the UR5's multi-node .dae files and misplaced parts)
+    img_light, img_full = screenshot(light), screenshot(full)
+    check_drawn(img_light)
+    a, b = structure_mask(img_light), structure_mask(img_full)
+    assert (a & b).sum() / (a | b).sum() > 0.8
+
+
+def test_collada_files_are_split_per_node():
+    from sloshpin.html import _collada_parts
+    from sloshpin.structure import example_robot_data_dir
+
+    meshes = example_robot_data_dir() / "example-robot-data/robots/ur_description/meshes/ur5"
+    text = (meshes / "visual/wrist1.dae").read_text()   # a camera and two mesh nodes
+    obj = {"object": {"type": "_meshfile_object", "format": "dae", "data": text,
+                      "uuid": "u"}}
+    parts = _collada_parts(obj)
+    assert len(parts) == 2
+    for part in parts:
+        data = part["object"]["data"]
+        assert data.count("<instance_geometry") == 1 and data.count("<geometry id=") == 1
+        assert "<instance_camera" not in data
+    assert sum(len(p["object"]["data"]) for p in parts) < 1.05 * len(text)
+    assert len({p["object"]["uuid"] for p in parts}) == 2
+    single = (meshes / "visual/base.dae").read_text()
+    obj = {"object": {"type": "_meshfile_object", "format": "dae", "data": single}}
+    assert _collada_parts(obj) == [obj]
 
 
 # ------------------------------------------------------------------------------ API
