@@ -111,6 +111,18 @@ class Waypoint:
         object.__setattr__(self, "pause", p)
 
 
+def _frozen_vector(value, what: str) -> np.ndarray:
+    """``value`` as a read-only 1-D float array of finite numbers, or an InputError."""
+    try:
+        v = np.atleast_1d(np.asarray(value, float))
+    except (TypeError, ValueError):
+        v = np.array([np.nan])
+    if v.ndim != 1 or not np.all(np.isfinite(v)):
+        raise InputError(f"{what} must be a list of finite numbers, got {value!r}")
+    v.setflags(write=False)
+    return v
+
+
 def _float(v, what: str) -> float:
     try:
         return float(v)
@@ -144,11 +156,7 @@ class MinimumJerk:
     _dur: list = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        start = np.atleast_1d(np.asarray(self.start, float))
-        if start.ndim != 1 or not np.all(np.isfinite(start)):
-            raise InputError(f"the trajectory's start must be a list of finite numbers, got "
-                             f"{self.start!r}")
-        start.setflags(write=False)
+        start = _frozen_vector(self.start, "the trajectory's start")
         object.__setattr__(self, "start", start)
         wps = []
         for i, w in enumerate(self.waypoints if isinstance(self.waypoints, Iterable) else ()):
@@ -229,12 +237,7 @@ class Hold:
     q: np.ndarray
 
     def __post_init__(self) -> None:
-        q = np.atleast_1d(np.asarray(self.q, float))
-        if q.ndim != 1 or not np.all(np.isfinite(q)):
-            raise InputError(f"the held position must be a list of finite numbers, got "
-                             f"{self.q!r}")
-        q.setflags(write=False)
-        object.__setattr__(self, "q", q)
+        object.__setattr__(self, "q", _frozen_vector(self.q, "the held position"))
 
     def __call__(self, t):
         z = np.zeros_like(self.q)
