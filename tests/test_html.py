@@ -187,8 +187,14 @@ def test_liquid_moves_between_frames(tmp_path):
 def test_ur5_light_and_full(tmp_path):
     system = sloshpin.load(UR5_URDF)
     q0 = [0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0]
-    result = sloshpin.run_coupled(system, q0=q0, simulation=sloshpin.Simulation(duration=0.2),
+    # held still (computed torque, exact for the frozen liquid), so that both screenshots
+    # show the same pose whenever in the loop the browser takes them
+    hold = sloshpin.ComputedTorque(400.0, 40.0, hold=q0,
+                                   model=sloshpin.payload_model(system, 9.81))
+    result = sloshpin.run_coupled(system, q0=q0, mode="frozen", controller=hold,
+                                  simulation=sloshpin.Simulation(duration=0.2),
                                   progress=False)
+    assert np.abs(result.q - q0).max() < 1e-6
     light = result.to_html(tmp_path / "light.html", light=True)
     full = result.to_html(tmp_path / "full.html")
     assert light.stat().st_size < 3e6
@@ -197,11 +203,11 @@ def test_ur5_light_and_full(tmp_path):
         assert_self_contained(page)
     # the full page (DAE visuals) is drawn in the ur5-carry demo's test; here it must draw
     # the arm where the collision meshes are: the two silhouettes overlap (IoU measured
-    # 0.87; 0.66 when meshcat merged the UR5's multi-node .dae files and misplaced parts)
+    # 0.996; 0.90 when meshcat merged the UR5's multi-node .dae files and misplaced parts)
     img_light, img_full = screenshot(light), screenshot(full)
     check_drawn(img_light)
     a, b = structure_mask(img_light), structure_mask(img_full)
-    assert (a & b).sum() / (a | b).sum() > 0.8
+    assert (a & b).sum() / (a | b).sum() > 0.97
 
 
 def test_collada_files_are_split_per_node():
