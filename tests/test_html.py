@@ -166,19 +166,25 @@ def test_animation_tracks_loop_in_step(demo_results, tmp_path):
         assert sum(shown(keys, time) for keys in liquid) == 1
 
 
-def test_liquid_moves_between_frames(tmp_path):
-    """A synthetic standing wave, half a period apart: the liquid's outline changes."""
+def test_liquid_is_drawn_from_each_frames_surface(tmp_path):
+    """A synthetic standing wave: the pages of two samples half a period apart draw
+    different outlines. (Each page holds one sample, so what the browser shows does not
+    depend on when in the loop it takes the screenshot; the visible tracks that switch
+    the frames of a many-sample page are checked in test_animation_tracks_loop_in_step.)"""
     t = np.linspace(0.0, 2.0, 51)
     x = np.linspace(0.0, 1.0, 41)
     xi = 0.5 + 0.3 * np.cos(np.pi * x)[None, :] * np.cos(2 * np.pi * t / 2.0)[:, None]
-    res = Result(t=t, probe_x=np.zeros(0), probe_elevation=np.zeros((t.size, 0)),
-                 surface_x=x, surface_elevation=xi, wrench=np.zeros((t.size, 6)),
-                 energy=np.zeros((t.size, 4)), volume=np.full(t.size, 0.5),
-                 tank_pose=np.zeros((t.size, 3)),
-                 summary={"parameters": {"tank": {"width": 1.0, "height": 1.0, "depth": 1.0,
-                                                  "fill": 0.5}}})
-    page = to_html(res, tmp_path / "wave.html")
-    a, b = (liquid_mask(screenshot(page, ms)) for ms in (1000, 2000))
+
+    def page(i):
+        res = Result(t=t[i:i + 1], probe_x=np.zeros(0), probe_elevation=np.zeros((1, 0)),
+                     surface_x=x, surface_elevation=xi[i:i + 1], wrench=np.zeros((1, 6)),
+                     energy=np.zeros((1, 4)), volume=np.full(1, 0.5),
+                     tank_pose=np.zeros((1, 3)),
+                     summary={"parameters": {"tank": {"width": 1.0, "height": 1.0,
+                                                      "depth": 1.0, "fill": 0.5}}})
+        return to_html(res, tmp_path / f"wave{i}.html")
+
+    a, b = (liquid_mask(screenshot(page(i))) for i in (0, 25))   # t = 0 and 1 s
     assert a.sum() > 2000 and b.sum() > 2000
     assert (a ^ b).sum() > 0.1 * a.sum()
 
