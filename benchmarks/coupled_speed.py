@@ -12,11 +12,11 @@ Usage: python benchmarks/coupled_speed.py [--duration S] [--demos NAME ...]
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 import pinocchio as pin
 from scipy.linalg import lu_factor
+from speed import best_time  # benchmarks/speed.py, beside this script
 from threadpoolctl import threadpool_limits
 
 import sloshpin as sp
@@ -25,19 +25,9 @@ from sloshpin.demos import demo_path
 from sloshpin.liquid.model import Discretisation, PotentialFlowLiquid
 
 
-def median_time(fn, repeat: int = 300) -> float:
-    fn()
-    ts = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts))
-
-
-def stage_split(sc: sp.Scenario) -> tuple[float, float, float, float]:
+def stage_split(sc: sp.Scenario) -> tuple[float, float, float, float, int]:
     """(coupled stage, liquid part, Pinocchio calls, one LU) times, s, at the scenario's
-    start; the LU is of a dense matrix the size of the BEM's."""
+    start, and the BEM's matrix size m; the LU is of a dense m x m matrix."""
     st = sc.structure
     system = st.system
     liq = PotentialFlowLiquid(system.tank, system.liquid, sc.simulation.gravity,
@@ -61,19 +51,13 @@ def stage_split(sc: sp.Scenario) -> tuple[float, float, float, float]:
         pin.nonLinearEffects(model, data, q0, v0)
 
     with threadpool_limits(limits=1, user_api="blas"):
-        t_stage = median_time(lambda: cm.evaluate(0.0, y))
-        t_liquid = median_time(lambda: liq.evaluate(yl, kin, wrench=True, energy=False))
-        t_pin = median_time(pinocchio_calls)
+        t_stage = best_time(lambda: cm.evaluate(0.0, y))
+        t_liquid = best_time(lambda: liq.evaluate(yl, kin, wrench=True, energy=False))
+        t_pin = best_time(pinocchio_calls)
         m = liq.mesh.topology.n_points
         a = np.random.default_rng(0).standard_normal((m, m)) + m * np.eye(m)
-        t_lu = median_time(lambda: lu_factor(a, check_finite=False))
-    return t_stage, t_liquid, t_pin, t_lu
-
-
-def liq_size(sc: sp.Scenario) -> int:
-    liq = PotentialFlowLiquid(sc.tank, sc.liquid, sc.simulation.gravity,
-                              Discretisation(elements=sc.simulation.elements))
-    return liq.mesh.topology.n_points
+        t_lu = best_time(lambda: lu_factor(a, check_finite=False))
+    return t_stage, t_liquid, t_pin, t_lu, m
 
 
 def main():
@@ -88,13 +72,13 @@ def main():
         duration = min(args.duration, sim.duration)
         sc.simulation = sp.Simulation(**{**sim.__dict__, "duration": duration})
         res = sp.run(sc, progress=False)
-        t_stage, t_liquid, t_pin, t_lu = stage_split(sc)
+        t_stage, t_liquid, t_pin, t_lu, m = stage_split(sc)
         other = t_stage - t_liquid
         print(f"{name}: {res.status} over {res.t[-1]:.2f} s, dt = "
               f"{res.summary['time_step'] * 1e3:.2f} ms, N = {sim.elements}")
         print(f"  real-time factor:            {res.summary['real_time_factor']:7.2f}")
         print(f"  one coupled stage:           {t_stage * 1e6:7.0f} us "
-              f"= {t_stage / t_lu:.1f} LU of {liq_size(sc)} x {liq_size(sc)}")
+              f"= {t_stage / t_lu:.1f} LU of {m} x {m}")
         print(f"    liquid (BEM + wrench):     {t_liquid * 1e6:7.0f} us "
               f"({100 * t_liquid / t_stage:.0f} %)")
         print(f"    structure side, all:       {other * 1e6:7.0f} us "

@@ -24,23 +24,20 @@ def tank_motion(system, q: np.ndarray, v: np.ndarray, qdd: np.ndarray,
     Returns:
         ``acceleration`` (classical acceleration of T's origin, m/s^2), ``omega`` (rad/s),
         ``alpha`` (angular acceleration, rad/s^2), ``gravity`` (the gravity vector, m/s^2),
-        each in T's axes, shape (T, 3); ``position`` (T's origin in the world, m, (T, 3)).
+        each in T's axes, shape (T, 3).
     """
     model, data, fid = system.model, system.model.createData(), system.tank_frame
     n = len(q)
-    out = {k: np.zeros((n, 3)) for k in ("acceleration", "omega", "alpha", "gravity",
-                                         "position")}
+    out = {k: np.zeros((n, 3)) for k in ("acceleration", "omega", "alpha", "gravity")}
     g_world = np.array([0.0, 0.0, -gravity])
     for i in range(n):
         pin.forwardKinematics(model, data, q[i], v[i], qdd[i])
         placement = pin.updateFramePlacement(model, data, fid)
-        rot = placement.rotation
         acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL)
         out["acceleration"][i] = acc.linear
         out["alpha"][i] = acc.angular
         out["omega"][i] = pin.getFrameVelocity(model, data, fid, pin.LOCAL).angular
-        out["gravity"][i] = rot.T @ g_world
-        out["position"][i] = placement.translation
+        out["gravity"][i] = placement.rotation.T @ g_world
     return out
 
 
@@ -84,7 +81,8 @@ def planar_motion(system, q: np.ndarray, v: np.ndarray, qdd: np.ndarray, gravity
 
 def tracking(system, reference: Callable, t: np.ndarray, q: np.ndarray) -> tuple[dict,
                                                                                 np.ndarray]:
-    """How closely the joints followed ``reference`` (t -> (q_ref, v_ref[, a_ref])).
+    """How closely the joints followed ``reference`` (t -> (q_ref, v_ref[, a_ref])) over
+    the samples t (at least one).
 
     Returns:
         (report, q_ref): the report has ``max_joint_error`` (per joint and overall, m or rad),
@@ -100,12 +98,12 @@ def tracking(system, reference: Callable, t: np.ndarray, q: np.ndarray) -> tuple
         x = data.oMf[fid].translation.copy()
         pin.framesForwardKinematics(model, data, q_ref[i])
         dist[i] = np.linalg.norm(x - data.oMf[fid].translation)
-    per_joint = np.abs(err).max(axis=0) if len(t) else np.zeros(q.shape[1])
+    per_joint = np.abs(err).max(axis=0)
     report = {
-        "max_joint_error": float(per_joint.max()) if per_joint.size else 0.0,
+        "max_joint_error": float(per_joint.max()),
         "max_joint_error_per_joint": per_joint.tolist(),
-        "rms_joint_error": float(np.sqrt(np.mean(err ** 2))) if err.size else 0.0,
-        "max_tank_position_error": float(dist.max()) if dist.size else 0.0,
-        "max_tank_position_error_time": float(t[int(np.argmax(dist))]) if dist.size else 0.0,
+        "rms_joint_error": float(np.sqrt(np.mean(err ** 2))),
+        "max_tank_position_error": float(dist.max()),
+        "max_tank_position_error_time": float(t[int(np.argmax(dist))]),
     }
     return report, q_ref

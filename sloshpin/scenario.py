@@ -283,11 +283,7 @@ def _build_coupled(doc: dict, tables: dict, path: Path) -> Scenario:
         raise InputError("give structure.q0 or structure.q0_deg, not both")
     q0 = _vector(st, "structure", "q0_deg" if "q0_deg" in st else "q0", n, names)
     if "q0_deg" in st:
-        for j in range(1, system.model.njoints):
-            jm = system.model.joints[j]
-            if jm.nv and not jm.shortname().startswith("JointModelR"):
-                raise InputError(f"structure.q0_deg: joint {system.model.names[j]!r} is not "
-                                 f"revolute; give structure.q0 in SI units")
+        _revolute_only(system, "structure.q0_deg", "structure.q0")
         q0 = [math.radians(a) for a in q0]
     v0 = _vector(st, "structure", "v0", n, names)
     mode = _choice(st, "structure", "liquid", ("bem", "frozen", "none"), "bem")

@@ -161,6 +161,7 @@ class _Prescribed:
 
     def __init__(self, model: PotentialFlowLiquid, motion: Motion, interp: np.ndarray):
         self.model, self.motion, self.interp = model, motion, interp
+        self._row = None  # (t, y, rates) of the last sample row: see _cached_rates
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         cached = _cached_rates(self, t, y)
@@ -198,7 +199,7 @@ def _cached_rates(problem, t: float, y: np.ndarray) -> np.ndarray | None:
     A sample at t is followed by the next step's first stage at the same t and the same
     state object: the row's full evaluation serves both (one BEM solve fewer per sample).
     """
-    row = getattr(problem, "_row", None)
+    row = problem._row
     if row is not None and row[0] == t and row[1] is y:
         problem._row = None
         return row[2]
@@ -385,6 +386,7 @@ class _Coupled:
 
     def __init__(self, cm, interp: np.ndarray):
         self.cm, self.interp = cm, interp
+        self._row = None  # (t, y, rates) of the last sample row: see _cached_rates
         self.model = cm.liquid
         self.n = 2 * cm.nv
 
