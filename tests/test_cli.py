@@ -5,12 +5,14 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from sloshpin import __version__
+from sloshpin import Liquid, Simulation, Tank, __version__, run, run_prescribed, sway
 from sloshpin.cli import main
 
 TINY = """
@@ -179,3 +181,31 @@ def test_usage_errors_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert ("unknown demo 'nosuch'; available demos: panda-carry, pendulum, pitch, "
             "spring-tank, sway, ur5-carry") in err
+
+
+
+def test_progress_bar_on_long_runs_and_quiet_turns_it_off(capsys, monkeypatch, tmp_path):
+    """A run longer than two seconds of wall time shows tqdm's bar on stderr; a shorter one
+    shows none; the CLI asks for the bar on a terminal and not with --quiet."""
+    tank, liquid = Tank(1.0, 1.0, 1.0, 0.5), Liquid(1000.0, 0.05)
+    motion = sway(0.01, 1.6)
+    # a slow callback (about 56 steps of 0.05 s) makes the run last ~3 s on any machine
+    run_prescribed(tank, liquid, motion, simulation=Simulation(duration=1.3),
+                            progress=True, callback=lambda t, y: time.sleep(0.05))
+    assert "1.30 s simulated" in capsys.readouterr().err
+    run_prescribed(tank, liquid, motion, simulation=Simulation(duration=0.2),
+                            progress=True)
+    assert capsys.readouterr().err == ""
+
+    asked = []
+
+    def short_run(scenario, progress):
+        asked.append(progress)
+        scenario.simulation = replace(scenario.simulation, duration=0.1)
+        return run(scenario, progress=False)
+
+    monkeypatch.setattr("sloshpin.cli.run", short_run)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    assert main(["demo", "sway", "--no-plots", "--out", str(tmp_path / "a")]) == 0
+    assert main(["demo", "sway", "--no-plots", "--quiet", "--out", str(tmp_path / "b")]) == 0
+    assert asked == [True, False]
