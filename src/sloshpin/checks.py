@@ -1,0 +1,101 @@
+"""Validation of single values: the one home of the checks every layer uses.
+
+Each check takes the key as users write it (``tank.fill``, ``structure.joints.slider.damping``)
+and raises :class:`~sloshpin.errors.InputError` naming it and the allowed range. Numbers are
+Python or numpy ints and floats; a boolean or a string is never taken for a number.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError
+
+
+def is_number(value: Any) -> bool:
+    """A real number that is not a boolean (Python or numpy int or float)."""
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
+        value, (bool, np.bool_))
+
+
+def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
+    if lo is None and hi is None:
+        return "a finite number"
+    if hi is None:
+        return f"{'>' if lo_open else '>='} {lo:g}"
+    if lo is None:
+        return f"{'<' if hi_open else '<='} {hi:g}"
+    return f"in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+
+
+def number(key: str, value: Any, lo: float | None = None, hi: float | None = None, *,
+           lo_open: bool = False, hi_open: bool = False, units: str = "") -> float:
+    """``value`` as a finite float within the bounds, else an InputError naming ``key``."""
+    rng = _range_text(lo, hi, lo_open, hi_open)
+    unit = f" {units}" if units else ""
+    if not is_number(value):
+        raise InputError(f"{key} must be a number ({rng}{unit}), got {value!r}")
+    v = float(value)
+    bad = (not math.isfinite(v)
+           or (lo is not None and (v <= lo if lo_open else v < lo))
+           or (hi is not None and (v >= hi if hi_open else v > hi)))
+    if bad:
+        raise InputError(f"{key} must be {rng}{unit}, got {value!r}")
+    return v
+
+
+def positive(key: str, value: Any, units: str = "") -> float:
+    """A finite number > 0."""
+    return number(key, value, 0.0, lo_open=True, units=units)
+
+
+def non_negative(key: str, value: Any, units: str = "") -> float:
+    """A finite number >= 0."""
+    return number(key, value, 0.0, units=units)
+
+
+def integer(key: str, value: Any, lo: int, hi: int) -> int:
+    """An integer (not a boolean, not a float) in [lo, hi]."""
+    if not isinstance(value, (int, np.integer)) or isinstance(value, (bool, np.bool_)):
+        raise InputError(f"{key} must be an integer in [{lo}, {hi}], got {value!r}")
+    if not lo <= int(value) <= hi:
+        raise InputError(f"{key} must be an integer in [{lo}, {hi}], got {value!r}")
+    return int(value)
+
+
+def boolean(key: str, value: Any) -> bool:
+    """True or false (not 0 or 1)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(f"{key} must be true or false, got {value!r}")
+    return bool(value)
+
+
+def choice(key: str, value: Any, choices: Sequence[str]) -> str:
+    """One of the strings ``choices``."""
+    if not isinstance(value, str) or value not in choices:
+        raise InputError(f"{key} must be one of {', '.join(map(repr, choices))}, got {value!r}")
+    return value
+
+
+def vector(key: str, value: Any, size: int | Sequence[int] | None = None, *,
+           what: str = "", lo: float | None = None) -> np.ndarray:
+    """A list of finite numbers (of length ``size``, or one of several sizes), >= lo.
+
+    ``what`` says what the entries are (for example "one per joint: slider").
+    """
+    sizes = (size,) if isinstance(size, int) else tuple(size or ())
+    count = " or ".join(str(s) for s in sizes)
+    desc = f"a list of {count + ' ' if count else ''}finite numbers" + (
+        f" >= {lo:g}" if lo is not None else "") + (f" ({what})" if what else "")
+    if isinstance(value, (str, bytes, dict)) or not isinstance(
+            value, (Sequence, np.ndarray)) or not all(is_number(x) for x in value):
+        raise InputError(f"{key} must be {desc}, got {value!r}")
+    v = np.array([float(x) for x in value], float)
+    if (sizes and v.size not in sizes) or not np.all(np.isfinite(v)) or (
+            lo is not None and np.any(v < lo)):
+        raise InputError(f"{key} must be {desc}, got {value!r}")
+    return v

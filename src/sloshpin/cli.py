@@ -1,0 +1,192 @@
+"""The ``sloshpin`` command: run scenario files and the bundled demos.
+
+Exit codes: 0 the run completed; 1 the run broke down (everything computed up to then is
+still written); 2 bad input (a message naming the file, key and allowed range, no
+traceback); 130 interrupted (what was computed is written).
+
+Only argparse is imported up front, so ``sloshpin --version`` and ``--help`` answer at once;
+a command imports what it needs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from . import __version__
+
+EXIT_OK, EXIT_BREAKDOWN, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``sloshpin`` command."""
+    parser = argparse.ArgumentParser(
+        prog="sloshpin",
+        description="Liquid sloshing in a tank, moved by a prescribed motion or carried by a "
+                    "URDF structure whose motion is computed with the liquid's "
+                    "(nonlinear 2D potential-flow BEM after Ortiz & Barhorst).",
+        epilog="Exit status: 0 completed, 1 the run broke down (results up to then are "
+               "written), 2 bad input, 130 interrupted.")
+    parser.add_argument("--version", action="version", version=f"sloshpin {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    p_run = sub.add_parser("run", help="run a scenario file",
+                           description="Run a scenario file; write DIR/result.npz, "
+                                       "DIR/summary.json, PNG plots and, on request, "
+                                       "DIR/animation.html. `sloshpin keys` lists the keys.")
+    p_run.add_argument("scenario", metavar="SCENARIO.toml", help="the scenario file")
+    _add_output_options(p_run)
+    p_run.set_defaults(subparser=p_run)  # for usage errors that show this command's usage
+
+    p_demo = sub.add_parser("demo", help="run a bundled demo",
+                            description="Run a bundled demo scenario (the same as "
+                                        "`sloshpin run` on its file).")
+    p_demo.add_argument("name", nargs="?", metavar="NAME", help="the demo to run")
+    p_demo.add_argument("--list", action="store_true", help="list the demos and exit")
+    _add_output_options(p_demo)
+    p_demo.set_defaults(subparser=p_demo)
+
+    p_keys = sub.add_parser("keys", help="list every scenario key with its units, default "
+                                         "and allowed values")
+    p_keys.add_argument("table", nargs="?", help="only this table (e.g. simulation)")
+    p_keys.set_defaults(subparser=p_keys)
+    return parser
+
+
+def _add_output_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", metavar="DIR", type=Path,
+                   help="output folder (created; the files of an earlier run there are "
+                        "replaced)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar, no warnings and no final line (errors are still "
+                        "printed)")
+    p.add_argument("--no-plots", action="store_true",
+                   help="do not write PNG plots, whatever [output] plots says")
+    p.add_argument("--html", action="store_true",
+                   help="also write DIR/animation.html, a self-contained animation that "
+                        "opens offline in any browser (as [output] html = true)")
+    p.add_argument("--light", action="store_true",
+                   help="with --html: a lighter file (collision meshes drawn, at most "
+                        "25 frames per second), as [output] html_light = true")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
+    args = build_parser().parse_args(argv)
+    if args.command == "keys":
+        return _keys(args)
+    if args.command == "demo" and args.list:
+        from .demos import demo_description, demo_names
+
+        for name in demo_names():
+            print(f"{name:12s} {demo_description(name)}")
+        return EXIT_OK
+    if args.command == "demo" and args.name is None:
+        args.subparser.error("give the NAME of a demo, or --list to see them")
+    if args.out is None:
+        args.subparser.error("the output folder is required: --out DIR")
+    from .errors import InputError
+
+    try:
+        from .demos import demo_path
+        from .io.scenario import load_scenario
+
+        path = demo_path(args.name) if args.command == "demo" else Path(args.scenario)
+        scenario = load_scenario(path)
+        out = scenario.output
+        html = args.html or args.light or out.html
+        return _run(scenario, args.out, quiet=args.quiet, plots=not args.no_plots,
+                    html=html, light=args.light or out.html_light)
+    except InputError as e:
+        return _fail(str(e), EXIT_INPUT)
+    except KeyboardInterrupt:
+        return _fail("interrupted", EXIT_INTERRUPTED)
+
+
+def _keys(args) -> int:
+    from .io.schema import TABLES, listing
+
+    if args.table is None:
+        print(listing())
+        return EXIT_OK
+    if args.table not in TABLES:
+        return _fail(f"no table {args.table!r}; tables: {', '.join(TABLES)}", EXIT_INPUT)
+    print(listing().split(f"[{args.table}]\n", 1)[1].split("\n\n", 1)[0])
+    return EXIT_OK
+
+
+def _run(scenario, out: Path, quiet: bool, plots: bool, html: bool = False,
+         light: bool = False) -> int:
+    """Run, save, plot, animate and report; returns the exit status."""
+    from .io.files import RESULT_FILES, clear_outputs, save_result
+    from .io.scenario import run
+    from .viz.plots import PLOT_NAMES
+
+    names = RESULT_FILES + PLOT_NAMES + ("animation.html",)
+    _check_writable(out, names)
+    clear_outputs(out, names)
+    # a progress bar only where someone watches: not in logs or pipes
+    result = run(scenario, progress=not quiet and sys.stderr.isatty())
+    try:
+        save_result(result, out)
+        if plots and scenario.output.plots:
+            from .viz.plots import plot_result
+
+            plot_result(result, out)
+        if html:
+            from .viz.html import to_html
+
+            to_html(result, out / "animation.html", light=light)
+    except OSError as e:
+        return _fail(f"--out {out}: cannot write the results: {e.strerror or e}", EXIT_INPUT)
+    if result.status in ("breakdown", "interrupted"):
+        what = "broke down" if result.status == "breakdown" else "was interrupted"
+        print(f"sloshpin: the run {what}: {result.message}", file=sys.stderr)
+        print(f"sloshpin: the results up to t = {result.simulated_time:.4f} s "
+              f"are written to {out}", file=sys.stderr)
+    if not quiet:
+        for w in result.warnings:
+            if w != result.message:
+                print(f"sloshpin: warning: {w}", file=sys.stderr)
+        print(_final_line(result, out))
+    return {"breakdown": EXIT_BREAKDOWN, "interrupted": EXIT_INTERRUPTED}.get(result.status,
+                                                                              EXIT_OK)
+
+
+def _check_writable(out: Path, names: tuple[str, ...]) -> None:
+    """Fail before the run, not after minutes of computing."""
+    from .errors import InputError
+
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise InputError(f"--out {out}: cannot create the output folder: "
+                         f"{e.strerror or e}") from None
+    for name in names:
+        p = out / name
+        if p.exists() and not p.is_file():
+            raise InputError(f"--out {out}: {p} is in the way (a folder where the result "
+                             f"file {name} goes); remove it or choose another --out")
+    probe = out / ".sloshpin-write-test"
+    try:
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as e:
+        raise InputError(f"--out {out}: cannot write there: {e.strerror or e}") from None
+
+
+def _final_line(result, out: Path) -> str:
+    s = result.summary
+    return (f"{result.status}: {result.simulated_time:.3f} s simulated in "
+            f"{s['wall_time']:.2f} s wall time ({s['real_time_factor']:.2f}x real time); "
+            f"results in {out}")
+
+
+def _fail(message: str, code: int) -> int:
+    print(f"sloshpin: error: {message}", file=sys.stderr)
+    return code
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

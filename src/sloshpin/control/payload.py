@@ -1,0 +1,31 @@
+"""A controller's model of the structure with the still liquid as a rigid payload."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+
+def payload_model(system, gravity: float | None = None) -> pin.Model:
+    """A copy of ``system.model`` with the still liquid appended as a rigid payload.
+
+    The liquid at rest is a box b x E x h (tank width, depth, fill) of mass
+    density * b * E * h with its centre at (0, 0, h/2) in the tank frame T; its inertia is
+    added to the body of T's parent joint (as ``CoupledModel`` does in liquid mode
+    "frozen", so a computed-torque controller with this model is exact for that mode).
+
+    Args:
+        system: a :class:`~sloshpin.structure.System`.
+        gravity: g, m/s^2, along the world's -z; None keeps ``system.model.gravity``
+            (:class:`ComputedTorque` sets its model's gravity at each call anyway).
+    """
+    model = pin.Model(system.model)
+    tank = system.tank
+    mass = system.liquid.density * tank.width * tank.depth * tank.fill
+    box = pin.Inertia.FromBox(mass, tank.width, tank.depth, tank.fill)
+    in_t = pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.5 * tank.fill])).act(box)
+    frame = model.frames[system.tank_frame]
+    model.appendBodyToJoint(frame.parentJoint, frame.placement.act(in_t), pin.SE3.Identity())
+    if gravity is not None:
+        model.gravity = pin.Motion(np.array([0.0, 0.0, -float(gravity)]), np.zeros(3))
+    return model

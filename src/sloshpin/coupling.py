@@ -1,0 +1,149 @@
+"""The coupled equations: structure and liquid found together (paper eqs. 11-17).
+
+With J the tank frame's 6 x nv LOCAL Jacobian (the paper's [D]^T), d the classical drift of
+T (its classical acceleration at zero joint acceleration) and the liquid's wrench on the
+tank W = W0 + H a, a = J qdd + d (in T, the liquid protocol's form),
+
+    (M - J^T H J) qdd = tau - b + J^T (W0 + H d)                              (eqs. 15-17)
+
+one nv x nv solve per stage, over any :class:`~sloshpin.liquid.base.LiquidModel`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .control import Controller, NoTorque
+from .errors import Breakdown
+from .liquid.base import LiquidModel
+from .structure import PassiveElements, System, TankFrameState, friction_limits, tank_frame_state
+
+
+@dataclass
+class Stage:
+    """One evaluation of the coupled system.
+
+    Attributes:
+        qdd: joint accelerations, shape (nv,).
+        liquid_rates: d/dt of the liquid's state.
+        wrench: the liquid's wrench on the tank, in T, shape (6,).
+        acceleration: T's classical acceleration in T, shape (6,).
+        frame: the tank frame's state.
+        kinetic, potential: the structure's energies (potential with the springs), J.
+        liquid_kinetic, liquid_potential: J; volume: m^3 (NaN unless energy was asked for).
+    """
+
+    qdd: np.ndarray
+    liquid_rates: np.ndarray
+    wrench: np.ndarray
+    acceleration: np.ndarray
+    frame: TankFrameState
+    kinetic: float = np.nan
+    potential: float = np.nan
+    liquid_kinetic: float = np.nan
+    liquid_potential: float = np.nan
+    volume: float = np.nan
+
+
+class CoupledModel:
+    """Structure from Pinocchio, liquid from any liquid model.
+
+    Args:
+        system: the loaded structure (with passive joint elements); its model is copied,
+            never changed.
+        liquid: the liquid model in the tank.
+        controller: joint torques (default none); bound to the structure here.
+        gravity: g, m/s^2, along the world's -z.
+        relax: relaxation time of a sticking joint's velocity, s (the run uses 2 dt).
+    """
+
+    def __init__(self, system: System, liquid: LiquidModel,
+                 controller: Controller | None = None, gravity: float = 9.81,
+                 relax: float = 0.02):
+        self.system, self.liquid = system, liquid
+        self.g = float(gravity)
+        self.model = pin.Model(system.model)
+        self.model.gravity = pin.Motion(np.array([0.0, 0.0, -self.g]), np.zeros(3))
+        self.data = self.model.createData()
+        self.frame = system.tank_frame
+        self.controller = (controller or NoTorque()).bound(self.model)
+        self.passive = PassiveElements(self.model, system.joints)
+        self.friction = friction_limits(self.model, self.model.frames[self.frame].parentJoint,
+                                        system.joints, liquid.mass, self.g)
+        self.nq, self.nv = self.model.nq, self.model.nv
+        self.relax = float(relax)
+
+    def frame_state(self, q: np.ndarray, v: np.ndarray) -> TankFrameState:
+        """The tank frame's Jacobian, kinematics, drift and placement at (q, v)."""
+        return tank_frame_state(self.model, self.data, self.frame, q, v, self.g)
+
+    def evaluate(self, t: float, q: np.ndarray, v: np.ndarray, liquid_state: np.ndarray,
+                 energy: bool = False) -> Stage:
+        """Accelerations of the structure and rates of the liquid at (t, q, v, liquid)."""
+        model, data = self.model, self.data
+        fs = self.frame_state(q, v)
+        mass = np.asarray(pin.crba(model, data, q)).reshape(self.nv, self.nv)
+        bias = np.asarray(pin.nonLinearEffects(model, data, q, v)).reshape(self.nv)
+        tau = np.asarray(self.controller.torque(t, q, v, model, data), float).reshape(self.nv)
+        if not np.all(np.isfinite(tau)):
+            raise Breakdown(t, f"the controller's joint torques are not finite ({tau.tolist()})")
+        tau = tau + self.passive.torque(q, v)
+        ev = self.liquid.evaluate(liquid_state, fs.kinematics, wrench=True, energy=energy)
+        jac, h = fs.jacobian, ev.h
+        w_bias = ev.w0 + h @ fs.drift
+        qdd = self._solve_with_friction(mass - jac.T @ h @ jac, tau - bias + jac.T @ w_bias, v)
+        acc = jac @ qdd + fs.drift
+        stage = Stage(qdd=qdd, liquid_rates=ev.rates, wrench=ev.w0 + h @ acc, acceleration=acc,
+                      frame=fs)
+        if energy:
+            stage.kinetic = float(pin.computeKineticEnergy(model, data, q, v))
+            stage.potential = float(pin.computePotentialEnergy(model, data, q)) + \
+                self.passive.energy(q)
+            stage.liquid_kinetic, stage.liquid_potential = ev.kinetic, ev.potential
+            stage.volume = ev.volume
+        return stage
+
+    def _solve_with_friction(self, a_mat: np.ndarray, rhs: np.ndarray,
+                             v: np.ndarray) -> np.ndarray:
+        """q-dd with Coulomb friction, sticking when the friction can hold the joint.
+
+        Karnopp's model: a joint slower than a small band |v| < v_eps sticks if the friction
+        needed to hold it (q-dd = 0 there, the other joints free) is within its limit; then
+        its velocity is relaxed to zero instead of switching sign every step (no chatter).
+        """
+        fr = self.friction
+        if not np.any(fr > 0.0):
+            return np.linalg.solve(a_mat, rhs)
+        rhs = rhs.copy()
+        moving = (fr > 0.0) & (np.abs(v) > self.v_eps(a_mat))
+        rhs[moving] -= fr[moving] * np.sign(v[moving])
+        stuck = np.flatnonzero((fr > 0.0) & ~moving)
+        for _ in range(stuck.size + 1):
+            if stuck.size == 0:
+                return np.linalg.solve(a_mat, rhs)
+            # unknowns: q-dd of the free dofs and friction f of the stuck ones, with the
+            # stuck dofs' acceleration set to bring their small velocity to zero
+            aug = a_mat.copy()
+            target = -v[stuck] / self.relax
+            r = rhs - a_mat[:, stuck] @ target
+            aug[:, stuck] = 0.0
+            aug[stuck, stuck] = -1.0  # column of f for each stuck dof (rhs + f)
+            sol = np.linalg.solve(aug, r)
+            f = sol[stuck]
+            over = np.abs(f) > fr[stuck]
+            if not np.any(over):
+                qdd = sol.copy()
+                qdd[stuck] = target
+                return qdd
+            # friction cannot hold these: they slip, friction saturates against the push
+            i = stuck[over]
+            rhs[i] += fr[i] * np.sign(f[over])
+            stuck = stuck[~over]
+        return np.linalg.solve(a_mat, rhs)
+
+    def v_eps(self, a_mat: np.ndarray) -> np.ndarray:
+        """Stick band per dof: the velocity the friction alone changes in a relaxation time."""
+        return self.friction / np.maximum(np.diag(a_mat), 1e-12) * self.relax

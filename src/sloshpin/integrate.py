@@ -1,0 +1,123 @@
+"""Time integration of a run's state: classical RK4 or a scipy ``solve_ivp`` method, the
+smoothing cadence, breakdown checks, samples and the progress bar.
+
+A problem (:mod:`sloshpin.problems`) gives
+
+- ``rates(t, y)``: dy/dt;
+- ``sample(t, y) -> (row, rates)``: the recorded quantities at (t, y) and the rates there
+  (one evaluation serves both: the sample's rates are the next step's first stage);
+- ``end_step(t, y, smooth) -> y``: the state after a step (smoothed when ``smooth``, a
+  configuration's chart moved to the new point), raising
+  :class:`~sloshpin.errors.Breakdown` when it left the model's range;
+- ``full_state(y)``: the state as users see it (for ``callback``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .errors import Breakdown
+
+
+@dataclass
+class Samples:
+    """Recorded rows: times and, per quantity, a list of per-sample arrays."""
+
+    t: list[float] = field(default_factory=list)
+    rows: dict[str, list] = field(default_factory=dict)
+
+    def add(self, t: float, row: dict) -> None:
+        self.t.append(t)
+        for k, v in row.items():
+            self.rows.setdefault(k, []).append(v)
+
+
+@dataclass
+class Outcome:
+    """How an integration ended.
+
+    Attributes:
+        status: "completed", "breakdown" or "interrupted".
+        breakdown: the :class:`Breakdown` (status "breakdown"), else None.
+        message: why it stopped early ("" if it did not).
+        t: the last time reached, s.
+    """
+
+    status: str
+    breakdown: Breakdown | None
+    message: str
+    t: float
+
+
+def integrate(problem, y: np.ndarray, dt: float, n_steps: int, every: int, *,
+              method: str = "rk4", rtol: float = 1e-6, atol: float = 1e-6,
+              smoothing_every: int = 0, samples: Samples | None = None, bar=None,
+              callback: Callable[[float, np.ndarray], None] | None = None) -> Outcome:
+    """Step from t = 0 over ``n_steps`` steps of ``dt``, recording every ``every`` steps
+    (and the last) into ``samples``. A breakdown or Ctrl-C ends it early, keeping the
+    samples and the last good state."""
+    samples = samples if samples is not None else Samples()
+    rates = problem.rates
+    t, t_last = 0.0, None  # t_last: the time of the last recorded sample
+    try:
+        row, k1 = problem.sample(0.0, y)
+        samples.add(0.0, row)
+        t_last = 0.0
+        for step in range(1, n_steps + 1):
+            t0 = (step - 1) * dt
+            if method == "rk4":
+                k1 = rates(t0, y) if k1 is None else k1
+                k2 = rates(t0 + 0.5 * dt, y + 0.5 * dt * k1)
+                k3 = rates(t0 + 0.5 * dt, y + 0.5 * dt * k2)
+                k4 = rates(t0 + dt, y + dt * k3)
+                y_new = y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            else:
+                sol = solve_ivp(rates, (t0, t0 + dt), y, method=method, rtol=rtol, atol=atol)
+                if not sol.success:
+                    raise Breakdown(t0, f"the {method} integrator failed: {sol.message}")
+                y_new = sol.y[:, -1]
+            k1 = None
+            y = problem.end_step(step * dt, y_new,
+                                 bool(smoothing_every) and step % smoothing_every == 0)
+            t = step * dt
+            if callback is not None:
+                callback(t, problem.full_state(y))
+            if step % every == 0 or step == n_steps:
+                row, k1 = problem.sample(t, y)
+                samples.add(t, row)
+                t_last = t
+            if bar is not None:
+                bar.update(dt)
+        return Outcome("completed", None, "", t)
+    except Breakdown as e:
+        _keep_last(problem, samples, t, t_last, y)
+        return Outcome("breakdown", e, e.message, t)
+    except np.linalg.LinAlgError as e:
+        # a singular matrix: the liquid's boundary-element matrix or the structure's
+        # mass matrix (with the added mass) can no longer be solved
+        _keep_last(problem, samples, t, t_last, y)
+        b = Breakdown(t, f"a linear solve failed ({e}): the liquid's boundary-element "
+                         f"matrix or the structure's mass matrix became singular")
+        return Outcome("breakdown", b, b.message, t)
+    except KeyboardInterrupt:
+        _keep_last(problem, samples, t, t_last, y)
+        return Outcome("interrupted", None, f"t = {t:.4f} s: interrupted (Ctrl-C)", t)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _keep_last(problem, samples: Samples, t: float, t_last: float | None,
+               y: np.ndarray) -> None:
+    """Record the last good state if it is newer than the last sample."""
+    if t_last is None or t <= t_last:
+        return
+    try:
+        row, _ = problem.sample(t, y)
+    except (Breakdown, np.linalg.LinAlgError):
+        return  # the state that broke down cannot be evaluated: the samples end before it
+    samples.add(t, row)

@@ -1,0 +1,1 @@
+"""Files: scenario files in (schema, scenario), result files out (files)."""

@@ -1,0 +1,507 @@
+"""Scenario files: TOML -> validated objects, every key checked (DESIGN.md section 5).
+
+A scenario names a tank, its liquid, the tank's prescribed motion or the structure that
+carries it, the initial condition, the numerical settings and what to record. Every error
+raised here is an :class:`~sloshpin.errors.InputError` whose message starts with the file
+name and names the ``table.key`` at fault and what it allows. Types are checked here; ranges
+are checked once, by the dataclasses the values go to.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import checks
+from ..control import (
+    ComputedTorque,
+    ConstantTorque,
+    JointPD,
+    MinimumJerk,
+    NoTorque,
+    Waypoint,
+    payload_model,
+)
+from ..errors import InputError
+from ..motion import Harmonic, Motion, MotionSum, Still, TableMotion
+from ..params import Liquid, Tank
+from ..result import Result
+from ..runs import initial_configuration, run_coupled, run_prescribed
+from ..settings import Initial, Output, Simulation
+from ..structure import JointElements, System, load
+from ..structure.joints import configuration, joint_kind, one_dof_joints
+from .schema import (
+    COMPONENT_TYPES,
+    CONTROLLER_KEYS,
+    CONTROLLER_TYPES,
+    MOTION_KEYS,
+    TABLES,
+    describe,
+)
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python 3.10 only
+    import tomli as tomllib
+
+_REQUIRED = object()  # marks a key without a default
+
+
+@dataclass
+class StructureSpec:
+    """The coupled part of a scenario: the structure that carries the tank.
+
+    Attributes:
+        system: the loaded URDF with its joint elements (tank and liquid overridden by the
+            scenario's [tank] and [liquid] keys).
+        q0: initial configuration (nq,); v0: initial velocities (nv,).
+        controller: the joint torques.
+    """
+
+    system: System
+    q0: np.ndarray
+    v0: np.ndarray
+    controller: Any = None
+
+
+@dataclass
+class Scenario:
+    """A complete run, as read from a scenario file.
+
+    Attributes:
+        tank, liquid, motion, initial, simulation, output: the validated parameters.
+        source: the scenario file (None for a scenario built in Python).
+        motion_spec: the ``[motion]`` table as read (table paths made absolute).
+        structure: the structure of a coupled run (None for a prescribed motion).
+    """
+
+    tank: Tank
+    liquid: Liquid
+    motion: Motion = field(default_factory=Still)
+    initial: Initial = field(default_factory=Initial)
+    simulation: Simulation = field(default_factory=Simulation)
+    output: Output = field(default_factory=Output)
+    source: Path | None = None
+    motion_spec: dict | None = None
+    structure: StructureSpec | None = None
+
+    def parameters(self) -> dict[str, Any]:
+        """The scenario as plain dicts (for summary.json)."""
+        st = self.structure
+        return {
+            "motion": self.motion_spec if self.motion_spec is not None
+            else {"type": repr(self.motion)},
+            "initial": asdict(self.initial),
+            "simulation": asdict(self.simulation),
+            "output": asdict(self.output),
+            "source": str(self.source) if self.source is not None else None,
+            "structure": None if st is None else {
+                "urdf": str(st.system.urdf), "root": st.system.root, "q0": st.q0.tolist(),
+                "v0": st.v0.tolist(),
+                "joints": {k: asdict(v) for k, v in st.system.joints.items()},
+                "controller": repr(st.controller)},
+        }
+
+
+# ---------------------------------------------------------------------------- loading
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file.
+
+    Args:
+        path: the TOML file. Files named in it are relative to its folder.
+
+    Raises:
+        InputError: the file cannot be read, is not valid TOML, or any key is unknown, of
+            the wrong type or out of range; the message starts with the file name.
+    """
+    path = Path(path)
+    with in_file(path):
+        doc = _read_toml(path)
+        return _build(doc, path)
+
+
+@contextmanager
+def in_file(path: str | Path | None) -> Iterator[None]:
+    """Prefix the message of any :class:`InputError` raised inside with ``path``."""
+    try:
+        yield
+    except InputError as e:
+        msg = str(e)
+        if path is None or msg.startswith(f"{path}:"):
+            raise
+        raise InputError(f"{path}: {msg}") from None
+
+
+def _read_toml(path: Path) -> dict:
+    if path.is_dir():
+        raise InputError("cannot read the scenario file: it is a folder")
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except OSError as e:
+        raise InputError(f"cannot read the scenario file: {e.strerror or e}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise InputError(f"not a valid TOML file: {e}") from None
+    except UnicodeDecodeError:
+        raise InputError("not a valid TOML file: it is not UTF-8 text") from None
+
+
+_TOP = ("tank", "liquid", "motion", "initial", "simulation", "output", "structure",
+        "controller")
+
+
+def _build(doc: dict, path: Path) -> Scenario:
+    _check_keys(doc, _TOP, "", what="tables")
+    tables = {name: _table(doc, name) for name in _TOP}
+    if "structure" in doc:
+        return _build_coupled(doc, tables, path)
+    if "controller" in doc:
+        raise InputError("[controller] needs a [structure] (a coupled run)")
+    if "tank" not in doc:
+        raise InputError("the [tank] table is required: width, height, depth, fill (m)")
+    tank = _dataclass(Tank, "tank", tables["tank"])
+    liquid = _dataclass(Liquid, "liquid", tables["liquid"])
+    motion, spec = _motion(tables["motion"], path.parent) if "motion" in doc \
+        else (Still(), {"type": "none"})
+    initial = _dataclass(Initial, "initial", tables["initial"])
+    simulation = _dataclass(Simulation, "simulation", tables["simulation"])
+    output = _output(tables["output"])
+    output.check_probes(tank.width)
+    if simulation.duration > motion.end_time + 1e-12:
+        raise InputError(f"simulation.duration = {simulation.duration:g} s runs past the end "
+                         f"of the motion table ({_table_files(spec)}) at t = "
+                         f"{motion.end_time:g} s; shorten simulation.duration or extend the "
+                         f"table")
+    return Scenario(tank=tank, liquid=liquid, motion=motion, initial=initial,
+                    simulation=simulation, output=output, source=path, motion_spec=spec)
+
+
+def _dataclass(cls, name: str, t: dict):
+    """``cls(**t)`` after checking the keys: unknown ones, and the required ones present."""
+    fields = [f for f in dataclasses.fields(cls) if "allowed" in f.metadata]
+    _check_keys(t, [f.name for f in fields], name)
+    missing = [f.name for f in fields if f.default is dataclasses.MISSING and f.name not in t]
+    if missing:
+        raise InputError(f"[{name}] is missing the required key(s) {', '.join(missing)} "
+                         f"({'; '.join(f'{k}: {describe(name, k)}' for k in missing)})")
+    return cls(**t)
+
+
+def _output(t: dict) -> Output:
+    t = dict(t)
+    if "probes" in t:
+        if not isinstance(t["probes"], list):
+            raise InputError(f"output.probes must be a list of numbers ("
+                             f"{describe('output', 'probes')}), got {t['probes']!r}")
+        t["probes"] = tuple(t["probes"])
+    return _dataclass(Output, "output", t)
+
+
+def _build_coupled(doc: dict, tables: dict, path: Path) -> Scenario:
+    if "motion" in doc:
+        raise InputError("[motion] and [structure] exclude each other: with a structure the "
+                         "tank's motion is computed, not prescribed")
+    st = tables["structure"]
+    if "liquid" in st:
+        raise InputError("structure.liquid is no longer a key: the liquid's model is "
+                         "[liquid] model = \"bem2d\" | \"frozen\" | \"none\"")
+    _check_keys(st, [d.name for d in TABLES["structure"]], "structure")
+    urdf = Path(_string(st, "structure", "urdf")).expanduser()
+    if not urdf.is_absolute():
+        urdf = path.parent / urdf
+    root = checks.choice("structure.root", st.get("root", "fixed"),
+                         ("fixed", "free-flyer", "planar"))
+    system = load(urdf, root=root)
+    _check_keys(tables["tank"], [d.name for d in TABLES["tank"]], "tank")
+    _check_keys(tables["liquid"], [d.name for d in TABLES["liquid"]], "liquid")
+    joints_t = st.get("joints", {})
+    if not isinstance(joints_t, dict):
+        raise InputError("structure.joints must be tables [structure.joints.NAME]")
+    joints = {}
+    for name, jt in joints_t.items():
+        where = f"structure.joints.{name}"
+        if not isinstance(jt, dict):
+            raise InputError(f"{where} must be a table [{where}]")
+        try:
+            system.joint_index(name)
+        except InputError as e:
+            raise InputError(f"[{where}]: {e}") from None
+        joints[name] = _joint_elements(jt, where)
+    try:
+        system = system.with_overrides(tank=tables["tank"], liquid=tables["liquid"],
+                                       joints=joints)
+    except TypeError:  # pragma: no cover - keys were checked above
+        raise
+    q0 = _configuration(st, "structure", "q0", system)
+    v0 = np.zeros(system.nv) if "v0" not in st else checks.vector(
+        "structure.v0", st["v0"], system.nv, what=_dofs(system))
+    controller = _controller(tables["controller"], system, q0)
+    initial = _dataclass(Initial, "initial", tables["initial"])
+    simulation = _dataclass(Simulation, "simulation", tables["simulation"])
+    output = _output(tables["output"])
+    output.check_probes(system.tank.width)
+    return Scenario(tank=system.tank, liquid=system.liquid, initial=initial,
+                    simulation=simulation, output=output, source=path,
+                    motion_spec={"type": "computed"},
+                    structure=StructureSpec(system, q0, v0, controller))
+
+
+def _dofs(system: System) -> str:
+    return f"one per degree of freedom: {', '.join(system.joint_names)}"
+
+
+def _joint_elements(d: dict, where: str) -> JointElements:
+    """Build JointElements from a scenario table."""
+    _check_keys(d, [k.name for k in TABLES["structure.joints.NAME"]], where)
+    kw = {k: d[k] for k in ("stiffness", "rest", "damping", "coulomb") if k in d}
+    pf = d.get("pin_friction")
+    if pf is not None:
+        if not isinstance(pf, dict):
+            raise InputError(f"{where}.pin_friction must be a table "
+                             f"{{ coefficient = ..., radius = ... }}, got {pf!r}")
+        _check_keys(pf, ("coefficient", "radius"), f"{where}.pin_friction")
+        kw["pin_coefficient"] = pf.get("coefficient", 0.0)
+        kw["pin_radius"] = checks.positive(f"{where}.pin_friction.radius",
+                                           pf.get("radius"), "m")
+    try:
+        return JointElements(**kw)
+    except InputError as e:
+        raise InputError(str(e).replace("joint.", f"{where}.", 1)
+                         .replace(f"{where}.pin_coefficient", f"{where}.pin_friction."
+                                                              "coefficient")) from None
+
+
+def _configuration(t: dict, where: str, key: str, system: System,
+                   default: Any = None) -> np.ndarray:
+    """A configuration given as ``key`` (SI; nq values, or one per joint) or ``key_deg``."""
+    deg = f"{key}_deg"
+    if key in t and deg in t:
+        raise InputError(f"give {where}.{key} or {where}.{deg}, not both")
+    if deg in t:
+        _revolute_only(system, f"{where}.{deg}", f"{where}.{key}")
+        angles = checks.vector(f"{where}.{deg}", t[deg], system.nv,
+                               what=f"degrees, one per joint: {', '.join(system.joint_names)}")
+        return configuration(system.model, np.radians(angles))
+    if key not in t:
+        return initial_configuration(system, default, f"{where}.{key}")
+    return initial_configuration(system, t[key], f"{where}.{key}")
+
+
+def _revolute_only(system: System, key: str, si_key: str) -> None:
+    model = system.model
+    if not one_dof_joints(model):
+        raise InputError(f"{key}: the structure has multi-dof joints (root = "
+                         f"{system.root!r}); give {si_key} as Pinocchio's configuration")
+    for j in range(1, model.njoints):
+        if model.joints[j].nv and joint_kind(model, j) not in ("revolute", "continuous"):
+            raise InputError(f"{key}: joint {model.names[j]!r} is not revolute; give "
+                             f"{si_key} in SI units (m and rad)")
+
+
+def _controller(t: dict, system: System, q0: np.ndarray):
+    """The [controller] table: torques, PD or computed torque holding a target or following
+    minimum-jerk waypoints from q0."""
+    kind = checks.choice("controller.type", t.get("type", "none"), CONTROLLER_TYPES)
+    _check_keys(t, CONTROLLER_KEYS[kind], "controller", what=f"keys for type = {kind!r}")
+    if kind == "none":
+        return NoTorque()
+    n = system.nv
+    if kind == "constant":
+        if "torque" not in t:
+            raise InputError(f"controller.torque is required for type = 'constant' "
+                             f"({describe('controller', 'torque')})")
+        return ConstantTorque(tuple(checks.vector("controller.torque", t["torque"], n,
+                                                  what=_dofs(system))))
+    gains = {}
+    for key in ("kp", "kd"):
+        v = t.get(key, 0.0)
+        v = [v] * n if checks.is_number(v) else v
+        gains[key] = checks.vector(f"controller.{key}", v, n, lo=0.0,
+                                   what=f"{describe('controller', key)}; {_dofs(system)}")
+    given = [k for k in ("target", "target_deg", "waypoints") if k in t]
+    if len(given) > 1:
+        raise InputError(f"controller.{given[0]} and controller.{given[1]} exclude each "
+                         f"other: hold one target or follow waypoints from q0")
+    reference, hold = None, q0
+    if "target" in t or "target_deg" in t:
+        hold = _configuration(t, "controller", "target", system)
+    elif "waypoints" in t:
+        hold = None
+        model = None if system.nq == system.nv and one_dof_joints(system.model) else \
+            system.model
+        reference = MinimumJerk(q0, tuple(_waypoints(t, system)), model=model)
+    if kind == "pd":
+        return JointPD(gains["kp"], gains["kd"], reference=reference, hold=hold)
+    payload = checks.boolean("controller.payload", t.get("payload", True))
+    return ComputedTorque(gains["kp"], gains["kd"], reference=reference, hold=hold,
+                          model=payload_model(system) if payload else None)
+
+
+def _waypoints(t: dict, system: System) -> list[Waypoint]:
+    """controller.waypoints as Waypoint objects (configurations in SI)."""
+    wps = t["waypoints"]
+    if not isinstance(wps, list) or not wps or not all(isinstance(w, dict) for w in wps):
+        raise InputError(f"controller.waypoints must be a non-empty list of tables "
+                         f"([[controller.waypoints]] with q or q_deg, duration and pause), "
+                         f"got {wps!r}")
+    out = []
+    for i, w in enumerate(wps, start=1):
+        where = f"controller.waypoints[{i}]"
+        _check_keys(w, [k.name for k in TABLES["controller.waypoints"]], where,
+                    what="keys for a waypoint")
+        if ("q" in w) == ("q_deg" in w):
+            raise InputError(f"{where} needs exactly one of q (m or rad, one per joint: "
+                             f"{', '.join(system.joint_names)}) and q_deg (degrees)")
+        if "duration" not in w:
+            raise InputError(f"{where}.duration is required (s, > 0: the time to move there "
+                             f"from the previous point)")
+        q = _configuration(w, where, "q", system)
+        try:
+            out.append(Waypoint(tuple(q), w["duration"], w.get("pause", 0.0)))
+        except InputError as e:
+            raise InputError(str(e).replace("waypoint ", f"{where}.", 1)) from None
+    return out
+
+
+def _motion(t: dict, folder: Path) -> tuple[Motion, dict]:
+    """Build the ``[motion]`` table; returns the motion and its description for summaries."""
+    # an empty [motion] is a tank at rest; any other key needs the type to make sense
+    if t and "type" not in t:
+        raise InputError(f"motion.type is required ({describe('motion', 'type')})")
+    kind = checks.choice("motion.type", t.get("type", "none"), tuple(MOTION_KEYS))
+    _check_keys(t, ("type", *MOTION_KEYS[kind]), "motion",
+                what=f"keys for a motion of type {kind!r}")
+    if kind == "none":
+        return Still(), {"type": "none"}
+    if kind == "sum":
+        comps = t.get("components", _REQUIRED)
+        if comps is _REQUIRED:
+            raise InputError("motion.components is required for type = 'sum': add one "
+                             "[[motion.components]] table per motion to superpose")
+        if not isinstance(comps, list) or not comps or \
+                not all(isinstance(c, dict) for c in comps):
+            raise InputError(f"motion.components must be a non-empty list of tables "
+                             f"([[motion.components]]), got {comps!r}")
+        built = [_component(c, i, folder) for i, c in enumerate(comps, start=1)]
+        return MotionSum(tuple(m for m, _ in built)), \
+            {"type": "sum", "components": [s for _, s in built]}
+    return _single_motion(t, kind, folder, "motion")
+
+
+def _component(t: dict, index: int, folder: Path) -> tuple[Motion, dict]:
+    where = f"motion.components[{index}]"
+    kind = checks.choice(f"{where}.type", t.get("type"), COMPONENT_TYPES)
+    _check_keys(t, ("type", *MOTION_KEYS[kind]), where,
+                what=f"keys for a component of type {kind!r}")
+    try:
+        return _single_motion(t, kind, folder, where)
+    except InputError as e:
+        # the motion classes say "motion.key": say which component
+        msg = str(e)
+        raise InputError(msg.replace("motion.", f"{where}.", 1)) from None
+
+
+def _single_motion(t: dict, kind: str, folder: Path, where: str) -> tuple[Motion, dict]:
+    if kind == "table":
+        return _table_motion(t, folder, where)
+    for k in ("amplitude", "period"):
+        if k not in t:
+            raise InputError(f"{where}.{k} is required ({describe('motion', k)})")
+    m = Harmonic(kind, t["amplitude"], t["period"], t.get("phase", 0.0))
+    return m, {"type": kind, "amplitude": m.amplitude, "period": m.period, "phase": m.phase}
+
+
+def _table_motion(t: dict, folder: Path, where: str) -> tuple[Motion, dict]:
+    name = _string(t, where, "file")
+    clamped = checks.boolean(f"{where}.clamped", t.get("clamped", False))
+    file = Path(name).expanduser()
+    if not file.is_absolute():
+        file = folder / file
+    if file.is_dir():
+        raise InputError(f"{where}.file ({file}): cannot read the table: it is a folder")
+    table = TableMotion.from_csv(file, clamped=clamped)
+    if table.t0 > 0.0:
+        raise InputError(f"{where}.file ({file}): the table must start at t <= 0 s (runs "
+                         f"start at t = 0), its first row is at t = {table.t0} s")
+    return table, {"type": "table", "file": str(file.resolve()), "clamped": clamped}
+
+
+def _table_files(spec: dict) -> str:
+    if spec["type"] == "table":
+        return spec["file"]
+    return ", ".join(c["file"] for c in spec.get("components", []) if c["type"] == "table")
+
+
+# ---------------------------------------------------------------------------- key checks
+def _table(doc: dict, name: str) -> dict:
+    t = doc.get(name, {})
+    if not isinstance(t, dict):
+        raise InputError(f"{name} must be a table ([{name}]), got {t!r}")
+    return t
+
+
+def _check_keys(t: dict, allowed, where: str, what: str = "") -> None:
+    """Raise for the first key of ``t`` not in ``allowed``, listing the allowed ones."""
+    allowed = sorted(allowed)
+    for key in t:
+        if key in allowed:
+            continue
+        name = f"{where}.{key}" if where else key
+        kind = what or f"keys in [{where}]"
+        close = difflib.get_close_matches(key, allowed, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        label = "key" if where else "table or top-level key"
+        raise InputError(f"unknown {label} {name}{hint}; allowed {kind}: {', '.join(allowed)}")
+
+
+def _string(t: dict, where: str, key: str) -> str:
+    if key not in t:
+        raise InputError(f"{where}.{key} is required ({describe(where, key)})")
+    v = t[key]
+    if not isinstance(v, str) or not v:
+        raise InputError(f"{where}.{key} must be a file name ({describe(where, key)}), "
+                         f"got {v!r}")
+    return v
+
+
+# ---------------------------------------------------------------------------- running
+def run(scenario_or_path: Scenario | str | Path, progress: bool = True) -> Result:
+    """Run a scenario (or a scenario file).
+
+    Args:
+        scenario_or_path: a :class:`Scenario` or the path of a scenario file.
+        progress: show a progress bar on runs that take more than two seconds.
+
+    Returns:
+        The :class:`~sloshpin.result.Result`; its ``summary`` also holds the scenario's
+        parameters under ``scenario``. On breakdown ``status == "breakdown"``.
+
+    Raises:
+        InputError: bad input, the message prefixed with the scenario file's name.
+    """
+    from .. import __version__
+
+    sc = scenario_or_path if isinstance(scenario_or_path, Scenario) \
+        else load_scenario(scenario_or_path)
+    with in_file(sc.source):
+        if sc.structure is not None:
+            st = sc.structure
+            result = run_coupled(st.system, st.q0, st.v0, st.controller, sc.initial,
+                                 sc.simulation, sc.output, progress=progress)
+        else:
+            result = run_prescribed(sc.tank, sc.liquid, sc.motion, sc.initial,
+                                    sc.simulation, sc.output, progress=progress)
+    result.summary["scenario"] = sc.parameters()
+    result.summary["sloshpin_version"] = __version__
+    return result
+
+
+__all__ = ["Scenario", "StructureSpec", "in_file", "load_scenario", "run"]

@@ -1,0 +1,189 @@
+"""The liquid protocol: what the coupling and the run loop know about any liquid model.
+
+A liquid model turns its state, the tank frame's kinematics and gravity (all in the tank
+frame T) into the rates of its state and its wrench on the tank in the affine form
+
+    W = W0 + H a,        W = (f_x, f_y, f_z, m_x, m_y, m_z),  a = (a_x, a_y, a_z, alpha_x,
+                                                                    alpha_y, alpha_z)
+
+with W the force (N) and the moment about T's origin (N m) of the liquid on the tank, in T's
+axes, and a the classical acceleration of T's origin (m/s^2) and T's angular acceleration
+(rad/s^2), in T's axes. H is 6 x 6 (minus the added mass). A 3D liquid fills all of it; a 2D
+liquid fills its plane and carries the rest of the motion as a rigid body (DESIGN.md 2, 3b).
+
+Nothing here knows Pinocchio, meshcat or files.
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..params import Liquid, Tank
+from ..settings import Initial
+
+
+@dataclass(frozen=True)
+class TankKinematics:
+    """The motion of the tank frame T at one instant, in T's axes.
+
+    Attributes:
+        velocity: velocity of T's origin, shape (3,), m/s.
+        omega: angular velocity of T, shape (3,), rad/s.
+        gravity: the gravity vector, shape (3,), m/s^2 (the world's (0, 0, -g) in T).
+        height: world height of T's origin, m (potential energies only).
+    """
+
+    velocity: np.ndarray
+    omega: np.ndarray
+    gravity: np.ndarray
+    height: float = 0.0
+
+    @classmethod
+    def at_rest(cls, gravity: float) -> TankKinematics:
+        """An upright tank at rest at the world origin."""
+        return cls(np.zeros(3), np.zeros(3), np.array([0.0, 0.0, -float(gravity)]))
+
+    @classmethod
+    def from_world(cls, rotation: np.ndarray, position: np.ndarray, velocity: np.ndarray,
+                   omega: np.ndarray, gravity: float) -> TankKinematics:
+        """From T's world rotation (3 x 3, world from T) and position, and the world
+        velocity of its origin and its angular velocity (m/s, rad/s, world axes)."""
+        rt = np.asarray(rotation, float).T
+        return cls(velocity=rt @ np.asarray(velocity, float),
+                   omega=rt @ np.asarray(omega, float),
+                   gravity=rt @ np.array([0.0, 0.0, -float(gravity)]),
+                   height=float(position[2]))
+
+    @property
+    def spatial_velocity(self) -> np.ndarray:
+        """(v, omega), shape (6,)."""
+        return np.concatenate([self.velocity, self.omega])
+
+
+@dataclass
+class Evaluation:
+    """One evaluation of a liquid model.
+
+    Attributes:
+        rates: d/dt of the model's state, same shape.
+        w0, h: the wrench W0 (6,) and H (6, 6) of W = W0 + H a; None unless asked for.
+        kinetic, potential: liquid energy, J (potential relative to the still liquid in the
+            upright tank at the world origin); NaN unless asked for.
+        volume: liquid volume, m^3; NaN unless asked for.
+    """
+
+    rates: np.ndarray
+    w0: np.ndarray | None = None
+    h: np.ndarray | None = None
+    kinetic: float = math.nan
+    potential: float = math.nan
+    volume: float = math.nan
+
+    def wrench(self, acceleration: np.ndarray) -> np.ndarray:
+        """W0 + H a for the classical acceleration ``a`` (6,) of T in T."""
+        return self.w0 + self.h @ np.asarray(acceleration, float)
+
+
+@dataclass(frozen=True)
+class Report:
+    """What a model says about a run after it: summary entries and warnings."""
+
+    entries: dict = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+
+
+class LiquidModel(abc.ABC):
+    """A liquid in a tank: state, rates, the affine wrench, energy and surface.
+
+    Attributes:
+        tank, liquid: parameters.
+        gravity: g, m/s^2, the magnitude the model's linear modes and damping use.
+        surface_x: positions where :meth:`surface` gives the elevation, m from the tank's
+            left wall, shape (N,).
+    """
+
+    name: str = ""
+    planar: bool = False  # a 2D section in T's x-z plane: motion out of it is carried rigidly
+    tank: Tank
+    liquid: Liquid
+    gravity: float
+    surface_x: np.ndarray
+
+    @property
+    @abc.abstractmethod
+    def state_size(self) -> int:
+        """Entries of the state vector (0 for a model without one)."""
+
+    @abc.abstractmethod
+    def state0(self, initial: Initial, kin: TankKinematics) -> np.ndarray:
+        """The initial state for the initial condition and the tank's motion at t = 0."""
+
+    @abc.abstractmethod
+    def evaluate(self, state: np.ndarray, kin: TankKinematics, *, wrench: bool = False,
+                 energy: bool = False) -> Evaluation:
+        """Rates, and on request the affine wrench (W0, H) and the energies and volume."""
+
+    def rates(self, state: np.ndarray, kin: TankKinematics) -> np.ndarray:
+        """d/dt of the state."""
+        return self.evaluate(state, kin).rates
+
+    def wrench_affine(self, state: np.ndarray, kin: TankKinematics
+                      ) -> tuple[np.ndarray, np.ndarray]:
+        """(W0, H): the wrench on the tank is W0 + H a (module docstring)."""
+        ev = self.evaluate(state, kin, wrench=True)
+        return ev.w0, ev.h
+
+    def energy(self, state: np.ndarray, kin: TankKinematics) -> tuple[float, float]:
+        """(kinetic, potential) energy of the liquid, J."""
+        ev = self.evaluate(state, kin, wrench=True, energy=True)
+        return ev.kinetic, ev.potential
+
+    @abc.abstractmethod
+    def surface(self, state: np.ndarray) -> np.ndarray:
+        """Free-surface elevation above the tank's bottom at ``surface_x``, m, shape (N,)."""
+
+    @abc.abstractmethod
+    def probe_matrix(self, probes: np.ndarray) -> np.ndarray:
+        """Interpolation from :meth:`surface` to probes at x from the left wall, (P, N)."""
+
+    def smooth(self, state: np.ndarray) -> np.ndarray:
+        """The state after the model's smoothing pass (none by default)."""
+        return state
+
+    def check(self, t: float, state: np.ndarray) -> None:
+        """Raise :class:`~sloshpin.errors.Breakdown` if the state left the model's range."""
+        return None
+
+    @property
+    def mass(self) -> float:
+        """The liquid's mass, kg."""
+        return self.liquid.mass(self.tank)
+
+    def first_period(self) -> float:
+        """The first linear sloshing period T_1, s."""
+        return 2.0 * math.pi / self.tank.natural_frequency(1, self.gravity)
+
+    def stable_step(self) -> float:
+        """The longest time step the model's fastest free-surface wave allows with RK4, s
+        (inf for a model without one)."""
+        return math.inf
+
+    def preload(self) -> None:
+        """Load compiled kernels now, so that their cost is not charged to the run."""
+        return None
+
+    def parameters(self) -> dict:
+        """The model's resolution and derived constants, for summary.json."""
+        return {}
+
+    def report(self, t: np.ndarray, surface: np.ndarray, max_slope: float) -> Report:
+        """Summary entries and warnings from the recorded surface (T, N) at times t (T,)."""
+        return Report()
+
+    @property
+    def max_slope(self) -> float:
+        return math.inf

@@ -1,0 +1,565 @@
+"""The fully nonlinear potential-flow liquid (paper section II.B, eqs. 22-40).
+
+State on the free surface: xi (height above the bottom) and Phi (the potential of the
+absolute velocity, as a function of the tank coordinates) at the N + 1 nodes fixed in x.
+One right-hand-side evaluation:
+
+1. BEM for Phi: Dirichlet on the free surface, dPhi/dn = (U + Omega x r).n on the walls.
+2. Free-surface rates (eqs. 33-34): xi_t = v - u xi_x and
+   dPhi/dt = psi + Phi_z xi_t, psi = W.V - |V|^2/2 - g Z - mu L on the surface,
+   where V = grad Phi, W = U + Omega x r, (u, v) = V - W (PHYSICS.md section 7).
+3. On request, the wrench: psi = dPhi/dt at fixed tank coordinates is harmonic, known on the
+   surface and with dpsi/dn = (a - Omega x U + alpha x r).n on the walls, linear in the
+   acceleration (a, alpha). The same LU gives psi_0 and one field per acceleration component,
+   so the pressure, and its wall integral (eqs. 12-13), is W0 + H [a_x, a_z, alpha_y].
+
+The container feels the pressure only: the damping body force -rho mu u is not transmitted.
+Planar vectors are (x, z) in T; rotations and moments are about T's y axis, so
+Omega x r = omega (z, -x) and the moment of a force f at r is z f_x - x f_z.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from ... import checks
+from ...errors import Breakdown, InputError
+from ...params import Liquid, Tank
+from ...settings import MAX_ELEMENTS, Initial
+from ..base import Evaluation, LiquidModel, Report, TankKinematics
+from ..rigid import rigid_wrench, spatial_inertia
+from .bem import MixedProblem, assemble, solve_neumann
+from .mesh import TankMesh
+from .surface import derivative_matrix, mode_shape, smoothing_matrix, trapezoid_weights
+
+IN_PLANE = np.array([0, 2, 4])  # (f_x, f_z, m_y) / (a_x, a_z, alpha_y) in a 6-vector
+MAX_WALL_ELEMENTS = 4000  # per wall; more would take gigabytes for the BEM matrix
+# 3-point Gauss-Legendre on [0, 1]: exact for the cubic moments of the liquid's section
+_GX, _GW = np.polynomial.legendre.leggauss(3)
+_GAUSS_S, _GAUSS_W = 0.5 * (1.0 + _GX), 0.5 * _GW
+
+
+@dataclass(frozen=True)
+class Discretisation:
+    """BEM resolution.
+
+    Attributes:
+        elements: free-surface elements N (>= 8); the nodes are evenly spaced in x.
+        wall_elements: elements on each side wall; None gives the free-surface spacing
+            over the still depth, and at least 0.4 N (a shallow tank's impulsive mass needs
+            them: at h/b = 0.2, N = 40, m_0 is 0.81 % off with 8, 0.42 % with 16).
+        bottom_elements: elements on the bottom; None gives N.
+        compatibility: correct the free-surface flux so the net boundary flux is zero (eq. 40).
+    """
+
+    elements: int = 40
+    wall_elements: int | None = None
+    bottom_elements: int | None = None
+    compatibility: bool = True
+
+    def __post_init__(self) -> None:
+        checks.integer("simulation.elements", self.elements, 8, MAX_ELEMENTS)
+        for name in ("wall_elements", "bottom_elements"):
+            v = getattr(self, name)
+            if v is not None:
+                checks.integer(f"simulation.{name}", v, 2, MAX_WALL_ELEMENTS)
+
+    def wall_count(self, tank: Tank) -> int:
+        """Elements on each side wall for ``tank``; InputError if absurdly many."""
+        if self.wall_elements is not None:
+            return self.wall_elements
+        n = self.elements
+        ratio = tank.fill / tank.width
+        count = max(math.ceil(0.4 * n), round(ratio * n)) if ratio * n < 1e9 else math.inf
+        if count > MAX_WALL_ELEMENTS:
+            raise InputError(
+                f"tank.fill / tank.width = {ratio:.3g} needs {count:.3g} elements on each wall "
+                f"at simulation.elements = {n} (the wall spacing follows the surface's); at "
+                f"most {MAX_WALL_ELEMENTS} are allowed: a tank this tall and narrow needs "
+                f"fill / width <= {MAX_WALL_ELEMENTS / n:g} at this resolution")
+        return int(count)
+
+
+@dataclass(frozen=True)
+class PlaneKinematics:
+    """The in-plane part of T's motion, in T: what the BEM sees.
+
+    Attributes:
+        velocity: (u_x, u_z) of T's origin, m/s.
+        omega: angular velocity about y, rad/s.
+        gravity: (g_x, g_z), the in-plane part of gravity in T, m/s^2.
+        height: world height of T's origin, m (potential energy only).
+    """
+
+    velocity: np.ndarray
+    omega: float
+    gravity: np.ndarray
+    height: float = 0.0
+
+    @classmethod
+    def of(cls, kin: TankKinematics) -> PlaneKinematics:
+        return cls(velocity=kin.velocity[[0, 2]], omega=float(kin.omega[1]),
+                   gravity=kin.gravity[[0, 2]], height=kin.height)
+
+
+@dataclass
+class PlaneEvaluation:
+    """One evaluation of the in-plane problem.
+
+    Attributes:
+        rates: d/dt of the state [xi, Phi], shape (2 (N + 1),).
+        w0, h: in-plane wrench of the liquid on the tank, (f_x, f_z, m_y) in T (N, N, N m),
+            is w0 + h @ [a_x, a_z, alpha_y] (classical acceleration of T's origin in T,
+            m/s^2, and angular acceleration, rad/s^2). None unless the wrench was asked for.
+        kinetic, potential: liquid energy, J (PHYSICS.md section 6; potential relative to
+            the still liquid in the tank at the world origin).
+        volume: liquid area times depth, m^3.
+    """
+
+    rates: np.ndarray
+    w0: np.ndarray | None = None
+    h: np.ndarray | None = None
+    kinetic: float = math.nan
+    potential: float = math.nan
+    volume: float = math.nan
+
+
+class Bem2dLiquid(LiquidModel):
+    """Nonlinear potential-flow liquid in a rectangular tank, in T's x-z plane ("bem2d").
+
+    The state is [xi, Phi] at the N + 1 free-surface nodes. The in-plane block of the wrench
+    (f_x, f_z, m_y against a_x, a_z, alpha_y) is the BEM's; the rest of a 3D motion carries
+    the liquid as a rigid body at its current shape (DESIGN.md section 2).
+
+    Args:
+        tank, liquid: parameters.
+        gravity: g, m/s^2 (> 0): the magnitude of the linear modes and of the damping.
+        discretisation: BEM resolution.
+        max_slope: the steepest surface |dxi/dx| the model accepts (:meth:`check`).
+    """
+
+    name = "bem2d"
+    planar = True
+
+    def __init__(self, tank: Tank, liquid: Liquid, gravity: float = 9.81,
+                 discretisation: Discretisation | None = None, max_slope: float = 5.0):
+        disc = discretisation or Discretisation()
+        self.tank, self.liquid, self.gravity, self.disc = tank, liquid, float(gravity), disc
+        self._max_slope = float(max_slope)
+        b = tank.width
+        n = disc.elements
+        self.x = np.linspace(-0.5 * b, 0.5 * b, n + 1)
+        self.surface_x = self.x + 0.5 * b
+        nw = disc.wall_count(tank)
+        nb = disc.bottom_elements or n
+        self.mesh = TankMesh(self.x, nw, nb)
+        self.d_dx = derivative_matrix(self.x)
+        self.smoother = smoothing_matrix(self.x.size)
+        self.weights = trapezoid_weights(self.x)
+        self.mu = liquid.rayleigh_coefficient(tank, self.gravity)
+        self._rho_e = liquid.density * tank.depth
+        self.volume0 = tank.area * tank.depth
+        m = self.mesh
+        topo = m.topology
+        wall_e = m.wall_elements
+        fs_mask = np.ones(topo.elem_a.size, bool)
+        fs_mask[wall_e] = False
+        self._fs_elems = np.flatnonzero(fs_mask)[::-1]  # left to right
+        pos = np.empty(topo.slot_point.size, int)
+        pos[m.wall_slots] = np.arange(m.wall_slots.size)
+        self._wall_ea = pos[topo.elem_a[wall_e]]  # element ends as positions in wall_slots
+        self._wall_eb = pos[topo.elem_b[wall_e]]
+        self._wall_pts = topo.slot_point[m.wall_slots]
+        self._surface_points = np.arange(self.x.size)
+        self._dx = np.diff(self.x)
+        # d/ds along each wall side as fixed matrices: the side walls' nodes sit at fixed
+        # fractions of the wetted height, so d/dz there is (d/dfrac) / xi_wall
+        eye_w = np.eye(m.n_wall + 1)
+        self._d_frac = np.gradient(eye_w, m._frac, axis=0, edge_order=2)
+        xb = m._xb
+        self._d_bottom = np.gradient(np.eye(xb.size), xb, axis=0, edge_order=2)
+
+    # ------------------------------------------------------------------ state
+    @property
+    def n_nodes(self) -> int:
+        """Free-surface nodes N + 1; the state has twice as many entries."""
+        return self.x.size
+
+    def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(xi, Phi) views of a state vector."""
+        n1 = self.x.size
+        return y[:n1], y[n1:]
+
+    @property
+    def state_size(self) -> int:
+        return 2 * self.x.size
+
+    @property
+    def max_slope(self) -> float:
+        return self._max_slope
+
+    def state0(self, initial: Initial, kin: TankKinematics) -> np.ndarray:
+        """[xi, Phi] at t = 0; "level" uses the in-plane tilt of gravity in T."""
+        kind = "mode" if initial.surface in ("mode1", "mode") else initial.surface
+        g = kin.gravity
+        theta = math.atan2(g[0], -g[2])  # the tilt about T's y that gravity shows in the plane
+        xi = self.initial_surface(kind, initial.surface_amplitude, initial.mode_number, theta)
+        return self.initial_state(xi, PlaneKinematics.of(kin), initial.velocity)
+
+    def initial_surface(self, kind: str = "flat", amplitude: float = 0.0, mode: int = 1,
+                        theta: float = 0.0) -> np.ndarray:
+        """Initial xi, shape (N + 1,).
+
+        Args:
+            kind: "flat" (xi = h), "level" (horizontal in the world for a tank tilted by
+                ``theta`` rad about y) or "mode" (h + amplitude * mode_shape(n = mode)).
+            amplitude: m, for "mode" (elevation at the left wall).
+        """
+        h = self.tank.fill
+        if kind == "flat":
+            xi = np.full(self.x.size, h)
+        elif kind == "level":
+            # world height -sin(theta) x + cos(theta) z constant; keeps the area
+            xi = h + np.tan(theta) * self.x
+        elif kind == "mode":
+            xi = h + amplitude * mode_shape(self.x, self.tank.width, mode)
+        else:
+            raise InputError(f"initial.surface must be 'flat', 'level' or 'mode1', got {kind!r}")
+        lo, hi = xi.min(), xi.max()
+        if lo <= 0.0 or hi >= self.tank.height:
+            raise InputError(
+                f"initial surface spans z = {lo:.4g} .. {hi:.4g} m: it must stay inside "
+                f"(0, tank.height = {self.tank.height}) m (reduce initial.surface_amplitude "
+                f"or the tilt)")
+        return xi
+
+    def initial_state(self, xi: np.ndarray, kin: PlaneKinematics, velocity: str = "with-tank"):
+        """State [xi, Phi] for a liquid moving with the tank or at absolute rest.
+
+        "with-tank" is the paper's "zero local velocities": Phi = U.r + omega chi, chi the
+        potential whose normal velocity equals that of the rigid rotation, so no point of the
+        boundary moves relative to the tank at t = 0. "rest": Phi = 0 (an impulsive start
+        when the tank already moves).
+        """
+        if velocity == "rest":
+            phi = np.zeros(self.x.size)
+        elif velocity == "with-tank":
+            phi = kin.velocity[0] * self.x + kin.velocity[1] * xi
+            if kin.omega != 0.0:
+                slot_xy = self.mesh.slot_coordinates(xi)
+                infl = assemble(self.mesh.topology, slot_xy, self.mesh.point_coordinates(slot_xy))
+                phi = phi + kin.omega * self._rotation_potential(infl, slot_xy, xi)[:self.x.size]
+        else:
+            raise InputError(f"initial.velocity must be 'with-tank' or 'rest', got {velocity!r}")
+        return np.concatenate([xi, phi])
+
+    def preload(self) -> None:
+        """Load the compiled BEM kernel now (about a second from numba's cache, the first
+        time in a process), so that it is not charged to the first time step."""
+        slot_xy = self.mesh.slot_coordinates(np.full(self.x.size, self.tank.fill))
+        assemble(self.mesh.topology, slot_xy, self.mesh.point_coordinates(slot_xy))
+
+    def smooth(self, y: np.ndarray) -> np.ndarray:
+        """Apply the paper's smoothing to xi and Phi, keeping the volume."""
+        xi, phi = self.split(y)
+        xs = self.smoother @ xi
+        xs += (self.weights @ (xi - xs)) / self.weights.sum()
+        return np.concatenate([xs, self.smoother @ phi])
+
+    def volume(self, xi: np.ndarray) -> float:
+        """Liquid volume, m^3 (area under the surface polygon times depth)."""
+        return float(self.weights @ xi) * self.tank.depth
+
+    # ------------------------------------------------------------------ core
+    def _slot_normals(self, slot_xy, xi_x):
+        """Outward normals at every slot: walls exact, surface from the spline slope."""
+        m = self.mesh
+        nrm = np.zeros_like(slot_xy)
+        nrm[m.wall_slots] = m.wall_normals
+        s = np.sqrt(1.0 + xi_x * xi_x)
+        nrm[m.surface_slots, 0] = -xi_x / s
+        nrm[m.surface_slots, 1] = 1.0 / s
+        return nrm
+
+    def _rotation_potential(self, infl, slot_xy, xi):
+        """chi at every point: harmonic, dchi/dn = (z, -x).n on the whole boundary.
+
+        omega chi is the potential whose normal velocity matches the rigid rotation's
+        (Stokes-Joukowski); the damping potential L needs it when the tank rotates (eqs. 38-39).
+        """
+        nrm = self._slot_normals(slot_xy, self.d_dx @ xi)
+        q = slot_xy[:, 1] * nrm[:, 0] - slot_xy[:, 0] * nrm[:, 1]
+        return solve_neumann(infl, q)
+
+    def evaluate(self, state: np.ndarray, kin: TankKinematics, *, wrench: bool = False,
+                 energy: bool = False) -> Evaluation:
+        """Rates, and on request the 6 x 6 affine wrench, the energies and the volume."""
+        plane = PlaneKinematics.of(kin)
+        ev = self.evaluate_plane(state, plane, wrench=wrench or energy, energy=energy)
+        out = Evaluation(rates=ev.rates, kinetic=ev.kinetic, potential=ev.potential,
+                         volume=ev.volume)
+        if wrench or energy:
+            # out of the plane: the liquid as a rigid body at its current shape
+            i6 = self.section_inertia(self.split(state)[0])
+            w0, h6 = rigid_wrench(i6, kin)
+            # the in-plane rows keep the rigid coupling to the out-of-plane accelerations
+            # (and gravity's out-of-plane part) but take the BEM's own in-plane response
+            oop = np.array([1, 3, 5])
+            bias = np.concatenate([np.cross(kin.omega, kin.velocity) + kin.gravity,
+                                   np.zeros(3)])
+            w0[IN_PLANE] = ev.w0 + i6[np.ix_(IN_PLANE, oop)] @ bias[oop]
+            h6[np.ix_(IN_PLANE, IN_PLANE)] = ev.h
+            out.w0, out.h = w0, h6
+        return out
+
+    def evaluate_plane(self, y: np.ndarray, kin: PlaneKinematics, wrench: bool = False,
+                       energy: bool | None = None) -> PlaneEvaluation:
+        """Rates of the state, and optionally the in-plane wrench W0 + H (a_x, a_z, alpha_y).
+
+        ``energy`` (default: as ``wrench``) also computes the energies and the volume.
+        """
+        m = self.mesh
+        n1 = self.x.size
+        xi, phi = self.split(y)
+        mu = self.mu
+        ux, uz = kin.velocity
+        om = kin.omega
+
+        slot_xy = m.slot_coordinates(xi)
+        point_xy = m.point_coordinates(slot_xy)
+        infl = assemble(m.topology, slot_xy, point_xy)
+        prob = MixedProblem(infl, self._surface_points, m.surface_slots, m.wall_slots,
+                            m.free_points)
+
+        wall_xy = slot_xy[m.wall_slots]
+        wn = m.wall_normals
+        # Galilean split: the BEM solves for phi' = Phi - U.r, which the tank's translation
+        # leaves alone (a uniformly moving tank has phi' = 0 exactly, whatever the mesh);
+        # on the walls only the rotation's normal velocity (Omega x r).n drives it (eq. 24)
+        q_wall_rel = om * (wall_xy[:, 1] * wn[:, 0] - wall_xy[:, 0] * wn[:, 1])
+        phi_rel = phi - ux * self.x - uz * xi
+        q_fs_rel, phi_free_rel = prob.solve(phi_rel, q_wall_rel)
+
+        elen = np.hypot(*(slot_xy[m.topology.elem_b] - slot_xy[m.topology.elem_a]).T)
+        if self.disc.compatibility:
+            # eq. 40: zero net flux, corrected on the free surface where q is unknown
+            e_fs = elen[self._fs_elems]
+            e_w = elen[m.wall_elements]
+            flux = 0.5 * (e_fs @ (q_fs_rel[:-1] + q_fs_rel[1:])
+                          + e_w @ (q_wall_rel[self._wall_ea] + q_wall_rel[self._wall_eb]))
+            q_fs_rel = q_fs_rel - flux / e_fs.sum()
+
+        xi_x = self.d_dx @ xi
+        dphi_dx = self.d_dx @ phi_rel
+        s2 = 1.0 + xi_x * xi_x
+        s1 = np.sqrt(s2)
+        qs = q_fs_rel * s1
+        vx = (dphi_dx - xi_x * qs) / s2
+        # at the walls the normal velocity is known exactly (eq. 24): here, the rotation's
+        vx[0] = om * xi[0]
+        vx[-1] = om * xi[-1]
+        vz = qs + xi_x * vx
+        vz[1:-1] = (xi_x[1:-1] * dphi_dx[1:-1] + qs[1:-1]) / s2[1:-1]
+        # back to the absolute velocity, potential and fluxes
+        vx += ux
+        vz += uz
+        q_wall = q_wall_rel + ux * wn[:, 0] + uz * wn[:, 1]
+        q_fs = q_fs_rel + (uz - ux * xi_x) / s1
+        phi_free = phi_free_rel + ux * point_xy[n1:, 0] + uz * point_xy[n1:, 1]
+        wx = ux + om * xi
+        wz = uz - om * self.x
+        ur, vr = vx - wx, vz - wz
+
+        # damping potential L with grad L ~ u (eqs. 37-39)
+        phi_all = np.concatenate([phi, phi_free])
+        big_l = phi_all - ux * point_xy[:, 0] - uz * point_xy[:, 1]
+        if om != 0.0 and mu != 0.0:
+            big_l = big_l - om * self._rotation_potential(infl, slot_xy, xi)
+        # gravity's potential per unit mass, relative to the still surface's centre (a
+        # Bernoulli constant): -f.r with f the in-plane gravity in T
+        gpot = -(kin.gravity[0] * point_xy[:, 0]
+                 + kin.gravity[1] * (point_xy[:, 1] - self.tank.fill))
+
+        xi_t = vr - ur * xi_x
+        xi_t -= (self.weights @ xi_t) / self.weights.sum()  # constant volume (eq. 40)
+        psi_fs = wx * vx + wz * vz - 0.5 * (vx * vx + vz * vz) - gpot[:n1] - mu * big_l[:n1]
+        phi_t = psi_fs + vz * xi_t
+
+        rates = np.concatenate([xi_t, phi_t])
+        if not wrench:
+            return PlaneEvaluation(rates=rates)
+        w0, hmat = self._wrench(prob, psi_fs, phi_all, big_l, gpot, slot_xy, kin)
+        if energy is False:
+            return PlaneEvaluation(rates=rates, w0=w0, h=hmat)
+        kinetic, potential, area = self._energy(xi, phi_all, q_fs, q_wall, elen, kin)
+        return PlaneEvaluation(rates=rates, w0=w0, h=hmat, kinetic=kinetic,
+                               potential=potential, volume=area * self.tank.depth)
+
+    def _energy(self, xi, phi_all, q_fs, q_wall, elen, kin):
+        """Liquid kinetic and potential energy (J) and area (m^2), PHYSICS.md section 6."""
+        m = self.mesh
+        g, rho_e = self.gravity, self._rho_e
+        q_slots = np.empty(m.topology.slot_point.size)
+        q_slots[m.wall_slots] = q_wall
+        q_slots[m.surface_slots] = q_fs
+        phi_slots = phi_all[m.topology.slot_point]
+        kinetic = 0.5 * rho_e * self._product_integral(phi_slots, q_slots, elen)
+        area = float(self.weights @ xi)
+        sx = float(np.sum(self._dx / 6.0 * (
+            2 * self.x[:-1] * xi[:-1] + self.x[:-1] * xi[1:] + self.x[1:] * xi[:-1]
+            + 2 * self.x[1:] * xi[1:])))
+        sz = float(np.sum(self._dx / 6.0 * (xi[:-1] ** 2 + xi[:-1] * xi[1:] + xi[1:] ** 2)))
+        potential = rho_e * (g * kin.height * area - kin.gravity[0] * sx - kin.gravity[1] * sz
+                             - 0.5 * g * self.tank.width * self.tank.fill ** 2)
+        return kinetic, potential, area
+
+    # ------------------------------------------------------------------ helpers
+    def _product_integral(self, f, q, elen):
+        a, b = self.mesh.topology.elem_a, self.mesh.topology.elem_b
+        return float(np.sum(elen / 6.0 * (2 * f[a] * q[a] + f[a] * q[b] + f[b] * q[a]
+                                          + 2 * f[b] * q[b])))
+
+    def _wrench(self, prob, psi_fs, phi_all, big_l, gpot, slot_xy, kin):
+        """W0 (3,) and H (3, 3) of the in-plane wrench (f_x, f_z, m_y) on the tank."""
+        m = self.mesh
+        n1 = self.x.size
+        ux, uz = kin.velocity
+        om = kin.omega
+        wall_xy = slot_xy[m.wall_slots]
+        wn = m.wall_normals
+        # Neumann data of psi on the walls: (dU/dt + alpha x r).n, dU/dt = a - Omega x U
+        qn = np.empty((m.wall_slots.size, 4))
+        qn[:, 0] = -om * (uz * wn[:, 0] - ux * wn[:, 1])
+        qn[:, 1] = wn[:, 0]
+        qn[:, 2] = wn[:, 1]
+        qn[:, 3] = wall_xy[:, 1] * wn[:, 0] - wall_xy[:, 0] * wn[:, 1]
+        pd = np.zeros((n1, 4))
+        pd[:, 0] = psi_fs
+        _, psi_free = prob.solve(pd, qn)
+        psi_pts = np.vstack([pd, psi_free])
+
+        sp = m.topology.slot_point
+        psi_w = psi_pts[sp[m.wall_slots]]
+        # tangential velocity on each wall side, from phi along the side (t along the
+        # traversal: bottom +x, right wall +z, left wall -z)
+        xi = slot_xy[m.side_slots["right"][-1], 1], slot_xy[m.side_slots["left"][0], 1]
+        ut2 = np.empty(m.wall_slots.size)
+        start = 0
+        for side, d_op, t_vec in (("bottom", self._d_bottom, (1.0, 0.0)),
+                                  ("right", self._d_frac / xi[0], (0.0, 1.0)),
+                                  ("left", -self._d_frac[::-1, ::-1] / xi[1], (0.0, -1.0))):
+            slots = m.side_slots[side]
+            xy = slot_xy[slots]
+            dphi = d_op @ phi_all[sp[slots]]
+            wt = (ux + om * xy[:, 1]) * t_vec[0] + (uz - om * xy[:, 0]) * t_vec[1]
+            ut2[start:start + slots.size] = (dphi - wt) ** 2
+            start += slots.size
+        w2 = (ux + om * wall_xy[:, 1]) ** 2 + (uz - om * wall_xy[:, 0]) ** 2
+        wpt = self._wall_pts
+        rho = self.liquid.density
+        p = -rho * psi_w
+        p[:, 0] = -rho * (psi_w[:, 0] + 0.5 * ut2 - 0.5 * w2 + gpot[wpt]
+                          + self.mu * big_l[wpt])
+        # integrate p n and p (r x n)_y over the wall elements, linear p and r
+        ea, eb = self._wall_ea, self._wall_eb
+        ra, rb = wall_xy[ea], wall_xy[eb]
+        ln = np.hypot(*(rb - ra).T)[:, None]
+        nrm = wn[ea]
+        pa, pb = p[ea], p[eb]
+        f_int = ln * 0.5 * (pa + pb)  # int p dS per element, (E_w, 4)
+        px_int = ln / 6.0 * ((2 * pa + pb) * ra[:, :1] + (pa + 2 * pb) * rb[:, :1])
+        pz_int = ln / 6.0 * ((2 * pa + pb) * ra[:, 1:] + (pa + 2 * pb) * rb[:, 1:])
+        fx = nrm[:, :1] * f_int
+        fz = nrm[:, 1:] * f_int
+        my = nrm[:, :1] * pz_int - nrm[:, 1:] * px_int
+        w = self.tank.depth * np.array([fx.sum(0), fz.sum(0), my.sum(0)])  # (3, 4)
+        return w[:, 0], w[:, 1:]
+
+    # ------------------------------------------------------------------ protocol
+    def section_inertia(self, xi: np.ndarray) -> np.ndarray:
+        """Spatial inertia (6 x 6, about T's origin) of the liquid at its current shape as
+        a rigid body: the section z <= xi(x), extruded over the depth E (centred on y = 0)."""
+        rho_e = self.liquid.density * self.tank.depth
+        x = self.x
+        # exact moments of the region under the polygon (the integrands are cubic)
+        x0, x1 = x[:-1, None], x[1:, None]
+        xs = x0 + (x1 - x0) * _GAUSS_S
+        zs = xi[:-1, None] + (xi[1:, None] - xi[:-1, None]) * _GAUSS_S
+        w = (x1 - x0) * _GAUSS_W
+        area = np.sum(w * zs)
+        sx, sz = np.sum(w * xs * zs), np.sum(w * zs * zs / 2)
+        ixx, izz = np.sum(w * xs * xs * zs), np.sum(w * zs ** 3 / 3)
+        ixz = np.sum(w * xs * zs ** 2 / 2)
+        mass = rho_e * area
+        c = np.array([sx / area, 0.0, sz / area])
+        # second moments about the centre of mass; y spread uniformly over the depth
+        mxx = rho_e * ixx - mass * c[0] ** 2
+        mzz = rho_e * izz - mass * c[2] ** 2
+        mxz = rho_e * ixz - mass * c[0] * c[2]
+        myy = mass * self.tank.depth ** 2 / 12.0
+        inertia = np.array([[myy + mzz, 0.0, -mxz], [0.0, mxx + mzz, 0.0],
+                            [-mxz, 0.0, mxx + myy]])
+        return spatial_inertia(mass, c, inertia)
+
+    def surface(self, state: np.ndarray) -> np.ndarray:
+        return np.array(self.split(state)[0], float)
+
+    def probe_matrix(self, probes: np.ndarray) -> np.ndarray:
+        """Cubic-spline interpolation from the surface nodes to the probes, (P, N + 1)."""
+        p = np.asarray(probes, float)
+        if not p.size:
+            return np.zeros((0, self.x.size))
+        return CubicSpline(self.x, np.eye(self.x.size), axis=0)(p - 0.5 * self.tank.width)
+
+    def stable_step(self) -> float:
+        """2 / omega_max, omega_max^2 = g pi N / b: the fastest wave the mesh carries
+        (wavelength two elements). Classical RK4 is stable for omega dt < 2.83."""
+        return 2.0 / math.sqrt(self.gravity * math.pi * self.disc.elements / self.tank.width)
+
+    def parameters(self) -> dict:
+        return {"elements": {"surface": self.disc.elements, "wall": self.mesh.n_wall,
+                             "bottom": self.mesh.n_bottom},
+                "rayleigh_mu": self.mu}
+
+    def check(self, t: float, state: np.ndarray) -> None:
+        """Breakdown when the surface left the lid-bottom range or became too steep."""
+        xi, phi = self.split(state)
+        if not (np.all(np.isfinite(xi)) and np.all(np.isfinite(phi))):
+            raise Breakdown(t, "the liquid's state became non-finite (the solution blew up)")
+        where = self.surface_x
+        top = self.tank.height
+        i = int(np.argmax(xi))
+        if xi[i] >= top:
+            raise Breakdown(t, f"the free surface reached the lid (z = {top:g} m) at "
+                               f"x = {where[i]:.4f} m from the left wall")
+        i = int(np.argmin(xi))
+        if xi[i] <= 0.0:
+            raise Breakdown(t, f"the free surface reached the bottom at x = {where[i]:.4f} m "
+                               f"from the left wall")
+        slope = np.abs(self.d_dx @ xi)
+        i = int(np.argmax(slope))
+        if slope[i] > self._max_slope:
+            raise Breakdown(t, f"the free surface is too steep (|dxi/dx| = {slope[i]:.2f} > "
+                               f"simulation.max_slope = {self._max_slope:g}) at x = "
+                               f"{where[i]:.4f} m from the left wall: the wave is breaking or "
+                               f"overturning, which a single-valued surface cannot represent")
+
+    def report(self, t: np.ndarray, surface: np.ndarray, max_slope: float) -> Report:
+        """The steepest sampled slope, with a warning where smoothing shapes the result."""
+        if surface.size == 0:
+            return Report()
+        slopes = np.abs(surface @ self.d_dx.T).max(axis=1)
+        i = int(np.argmax(slopes))
+        entries = {"max_surface_slope": float(slopes[i]),
+                   "max_surface_slope_time": float(t[i])}
+        warnings = []
+        if slopes[i] > 1.0:
+            warnings.append(
+                f"the free surface became steep (|dxi/dx| up to {slopes[i]:.2f} at t = "
+                f"{t[i]:.3f} s): there the result depends on the smoothing "
+                f"(simulation.smoothing_every) and on the resolution; check it under refinement")
+        return Report(entries, warnings)

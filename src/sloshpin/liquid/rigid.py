@@ -1,0 +1,127 @@
+"""The liquid as a rigid body ("frozen"), no liquid ("none"), and the rigid-body wrench both
+use and the 2D models use for the part of a 3D motion out of their plane.
+
+Spatial vectors are (linear, angular), as in Pinocchio. For a rigid body of mass m, centre of
+mass c and rotational inertia I_c about c, moving with the tank, the wrench it exerts on the
+tank is minus its rate of momentum plus its weight:
+
+    W = -I6 (a_s - (g, 0)) - v x* (I6 v),     a_s = a - (omega x v_O, 0)
+
+with I6 its spatial inertia about T's origin, v = (v_O, omega), a the classical and a_s the
+spatial acceleration of T. So H = -I6 and W0 = I6 (omega x v_O + g, 0) - v x* (I6 v).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..params import Liquid, Tank
+from ..settings import Initial
+from .base import Evaluation, LiquidModel, TankKinematics
+
+
+def skew(r: np.ndarray) -> np.ndarray:
+    """[r]x, so that skew(r) @ u = r x u."""
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def spatial_inertia(mass: float, com: np.ndarray, inertia_com: np.ndarray) -> np.ndarray:
+    """The 6 x 6 spatial inertia about the frame's origin (kg, kg m, kg m^2)."""
+    c = skew(np.asarray(com, float))
+    out = np.empty((6, 6))
+    out[:3, :3] = mass * np.eye(3)
+    out[:3, 3:] = -mass * c
+    out[3:, :3] = mass * c
+    out[3:, 3:] = np.asarray(inertia_com, float) - mass * c @ c
+    return out
+
+
+def cross_force(v: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """v x* f for a spatial velocity v and a spatial force f, shape (6,)."""
+    return np.concatenate([np.cross(v[3:], f[:3]),
+                           np.cross(v[:3], f[:3]) + np.cross(v[3:], f[3:])])
+
+
+def rigid_wrench(i6: np.ndarray, kin: TankKinematics) -> tuple[np.ndarray, np.ndarray]:
+    """(W0, H) of a rigid body of spatial inertia ``i6`` carried by the tank."""
+    v = kin.spatial_velocity
+    bias = np.concatenate([np.cross(kin.omega, kin.velocity) + kin.gravity, np.zeros(3)])
+    return i6 @ bias - cross_force(v, i6 @ v), -i6
+
+
+def box_inertia(tank: Tank, liquid: Liquid) -> np.ndarray:
+    """Spatial inertia about T's origin of the still liquid: a box b x E x h on the bottom."""
+    b, e, h = tank.width, tank.depth, tank.fill
+    m = liquid.mass(tank)
+    ic = m / 12.0 * np.diag([e * e + h * h, b * b + h * h, b * b + e * e])
+    return spatial_inertia(m, np.array([0.0, 0.0, 0.5 * h]), ic)
+
+
+def rigid_energy(i6: np.ndarray, kin: TankKinematics, fill: float) -> tuple[float, float]:
+    """(kinetic, potential) of a carried rigid body, J; the potential relative to the still
+    liquid's centre of mass (height fill / 2) in the upright tank at the world origin."""
+    v = kin.spatial_velocity
+    m = i6[0, 0]
+    c = np.array([i6[5, 1], i6[3, 2], i6[4, 0]]) / m if m > 0 else np.zeros(3)
+    g = float(np.linalg.norm(kin.gravity))
+    return 0.5 * float(v @ i6 @ v), m * (g * kin.height - float(kin.gravity @ c) - g * 0.5 * fill)
+
+
+class _StillSurface(LiquidModel):
+    """Shared by the stateless models: the surface stays at the fill level."""
+
+    def __init__(self, tank: Tank, liquid: Liquid, gravity: float = 9.81):
+        self.tank, self.liquid, self.gravity = tank, liquid, float(gravity)
+        self.surface_x = np.array([0.0, tank.width])
+
+    @property
+    def state_size(self) -> int:
+        return 0
+
+    def state0(self, initial: Initial, kin: TankKinematics) -> np.ndarray:
+        return np.zeros(0)
+
+    def surface(self, state: np.ndarray) -> np.ndarray:
+        return np.full(2, self.tank.fill)
+
+    def probe_matrix(self, probes: np.ndarray) -> np.ndarray:
+        # a flat surface: any convex weights of the two walls give the fill
+        p = np.asarray(probes, float) / self.tank.width
+        return np.stack([1.0 - p, p], axis=1).reshape(-1, 2)
+
+
+class FrozenLiquid(_StillSurface):
+    """The liquid carried as a rigid body at its still shape (model "frozen")."""
+
+    name = "frozen"
+
+    def __init__(self, tank: Tank, liquid: Liquid, gravity: float = 9.81):
+        super().__init__(tank, liquid, gravity)
+        self.inertia = box_inertia(tank, liquid)
+
+    def evaluate(self, state, kin, *, wrench=False, energy=False) -> Evaluation:
+        ev = Evaluation(rates=np.zeros(0))
+        if wrench or energy:
+            ev.w0, ev.h = rigid_wrench(self.inertia, kin)
+        if energy:
+            ev.kinetic, ev.potential = rigid_energy(self.inertia, kin, self.tank.fill)
+            ev.volume = self.tank.volume
+        return ev
+
+
+class NoLiquid(_StillSurface):
+    """No liquid (model "none"): zero wrench, zero energy."""
+
+    name = "none"
+
+    @property
+    def mass(self) -> float:
+        return 0.0
+
+    def evaluate(self, state, kin, *, wrench=False, energy=False) -> Evaluation:
+        ev = Evaluation(rates=np.zeros(0))
+        if wrench or energy:
+            ev.w0, ev.h = np.zeros(6), np.zeros((6, 6))
+        if energy:
+            ev.kinetic, ev.potential, ev.volume = 0.0, 0.0, 0.0
+        return ev

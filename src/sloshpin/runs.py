@@ -1,0 +1,355 @@
+"""Runs: a problem in, a :class:`~sloshpin.result.Result` out.
+
+:func:`run_prescribed` moves the tank as a prescribed motion; :func:`run_coupled` finds the
+structure's motion together with the liquid's. Both check their input before the first step,
+integrate (:mod:`sloshpin.integrate`) and add the reports (:mod:`sloshpin.reports`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import asdict
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from . import checks
+from .control import Controller
+from .coupling import CoupledModel
+from .errors import InputError
+from .integrate import Outcome, Samples, integrate
+from .liquid import LiquidModel, make_liquid
+from .motion import Motion, Still
+from .params import Liquid, Tank
+from .problems import CoupledProblem, PrescribedProblem
+from .reports import planar_motion, slosh_decay, spring_cart, tracking
+from .result import Result, StructureInfo
+from .settings import MAX_STEPS, Initial, Output, Simulation, sample_every
+from .structure import System
+from .structure.joints import configuration, coordinates, joint_kind, one_dof_joints
+from .structure.kinematics import tank_frame_state, tilt_from_upright
+
+PLANAR_WARNING = 0.2  # planar_motion_error above which a 2D liquid's premise is strained
+PROGRESS_DELAY = 2.0  # s of wall time before the progress bar shows
+STEPS_PER_PERIOD = 50  # default steps per first sloshing period (and per forcing period)
+MIN_STEPS_PER_FORCING = 10  # fewer steps per forcing period than this do not resolve it
+
+
+def time_step(simulation: Simulation, liquid: LiquidModel,
+              motion: Motion | None = None) -> float:
+    """The time step of a run, s: ``simulation.dt``, or by default T_1 / 50, shortened to
+    the model's stable step (RK4), to a 50th of the shortest forcing period and to a 20th
+    of the duration (so an absurd geometry still takes steps)."""
+    if simulation.dt is not None:
+        return simulation.dt
+    forcing = motion.shortest_period if motion is not None else math.inf
+    return min(liquid.first_period() / STEPS_PER_PERIOD, liquid.stable_step(),
+               forcing / STEPS_PER_PERIOD, simulation.duration / 20.0)
+
+
+def _steps(sim: Simulation, liquid: LiquidModel, output: Output,
+           motion: Motion | None = None) -> tuple[float, int, int]:
+    """(dt, number of steps, steps between samples): dt shortened to divide the duration."""
+    dt = time_step(sim, liquid, motion)
+    count = sim.duration / dt
+    if count > MAX_STEPS:
+        raise InputError(f"simulation.duration = {sim.duration:g} s takes {count:.3g} steps "
+                         f"of {dt:.3g} s (the default step, T_1 / 50 or less); at most "
+                         f"{MAX_STEPS:.0e} are allowed (a longer run takes days): shorten "
+                         f"simulation.duration or give a longer simulation.dt")
+    n_steps = max(1, math.ceil(count - 1e-9))
+    dt = sim.duration / n_steps
+    return dt, n_steps, sample_every(output, dt, n_steps)
+
+
+def _progress(total: float, enabled: bool):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="s", unit_scale=False, delay=PROGRESS_DELAY, leave=False,
+                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}<{remaining}]")
+
+
+def _integrate(problem, liquid: LiquidModel, sim: Simulation, y0: np.ndarray, dt: float,
+               n_steps: int, every: int, progress: bool, callback
+               ) -> tuple[Samples, Outcome, float]:
+    """Run the integrator, timed, with one BLAS thread; returns (samples, outcome, wall)."""
+    samples = Samples()
+    liquid.preload()
+    wall0 = time.perf_counter()
+    # The BEM matrices are small (~100 x 100): threaded BLAS only adds overhead there, and
+    # on a busy machine a great deal of it. Limited for this run only.
+    with threadpool_limits(limits=1, user_api="blas"):
+        outcome = integrate(problem, y0, dt, n_steps, every, method=sim.method,
+                            rtol=sim.tolerance, atol=sim.tolerance * liquid.tank.fill,
+                            smoothing_every=sim.smoothing_every, samples=samples,
+                            bar=_progress(sim.duration, progress), callback=callback)
+    return samples, outcome, time.perf_counter() - wall0
+
+
+def _stack(samples: Samples, key: str, width: tuple[int, ...]) -> np.ndarray:
+    v = samples.rows.get(key, [])
+    return np.array(v, float).reshape(len(v), *width) if v else np.zeros((0, *width))
+
+
+def _result(samples: Samples, outcome: Outcome, wall: float, liquid: LiquidModel,
+            tank: Tank, liquid_params: Liquid, sim: Simulation, output: Output, dt: float,
+            settings: dict, structure: StructureInfo | None = None) -> Result:
+    t = np.array(samples.t, float)
+    t_end = float(t[-1]) if t.size else 0.0
+    n = liquid.surface_x.size
+    res = Result(
+        t=t, probe_x=np.asarray(output.probes, float),
+        probe_elevation=_stack(samples, "probe_elevation", (len(output.probes),)),
+        surface_x=np.array(liquid.surface_x, float),
+        surface_elevation=_stack(samples, "surface_elevation", (n,)),
+        wrench=_stack(samples, "wrench", (6,)), energy=_stack(samples, "energy", (4,)),
+        volume=_stack(samples, "volume", ()), tank_pose=_stack(samples, "tank_pose", (7,)),
+        tank=tank, liquid=liquid_params, gravity=sim.gravity, status=outcome.status,
+        breakdown=outcome.breakdown, structure=structure,
+        summary={
+            "message": outcome.message, "wall_time": wall,
+            "real_time_factor": t_end / wall if wall > 0 else math.inf,
+            "time_step": dt, "first_mode_period": liquid.first_period(),
+            **liquid.parameters(),
+            "warnings": [outcome.message] if outcome.message else [],
+            "settings": {**settings, "simulation": asdict(sim), "output": asdict(output)},
+        })
+    rep = liquid.report(res.t, res.surface_elevation, liquid.max_slope)
+    res.summary.update(rep.entries)
+    res.summary["warnings"].extend(rep.warnings)
+    if liquid.state_size:
+        decay = slosh_decay(res.t, res.surface_elevation, liquid.first_period())
+        if decay is not None:
+            res.summary["slosh_decay"] = decay
+    return res
+
+
+# ---------------------------------------------------------------------------- prescribed
+def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
+                   initial: Initial | None = None, simulation: Simulation | None = None,
+                   output: Output | None = None, progress: bool = True,
+                   callback: Callable[[float, np.ndarray], None] | None = None) -> Result:
+    """Simulate the liquid in a tank whose motion is prescribed.
+
+    Args:
+        tank, liquid: parameters (``liquid.model`` chooses the model).
+        motion: prescribed tank motion (default: at rest at the world origin).
+        initial, simulation, output: settings (defaults as in their dataclasses).
+        progress: show a progress bar on runs that take more than two seconds.
+        callback: called as ``callback(t, y)`` after every step (y the liquid's state).
+
+    Returns:
+        The :class:`~sloshpin.result.Result`; on breakdown it holds what was computed up to
+        then, with ``status == "breakdown"`` and ``breakdown`` saying when and why.
+
+    Raises:
+        InputError: bad input (before any step is taken).
+    """
+    motion = motion or Still()
+    initial = initial or Initial()
+    sim = simulation or Simulation()
+    output = output or Output()
+    output.check_probes(tank.width)
+    check_motion(motion, sim)
+    model = make_liquid(tank, liquid, sim)
+    dt, n_steps, every = _steps(sim, model, output, motion)
+    check_forcing(motion, sim, dt)
+    problem = PrescribedProblem(model, motion, np.asarray(output.probes, float), sim.gravity)
+    kin0 = problem.kinematics(0.0)[0]
+    y0 = model.state0(initial, kin0)
+    samples, outcome, wall = _integrate(problem, model, sim, y0, dt, n_steps, every,
+                                        progress, callback)
+    return _result(samples, outcome, wall, model, tank, liquid, sim, output, dt,
+                   {"motion": repr(motion), "initial": asdict(initial)})
+
+
+def check_motion(motion: Motion, sim: Simulation) -> None:
+    """The motion covers the run, and never pulls the tank down faster than gravity."""
+    if motion.start_time > 1e-12:
+        raise InputError(f"the motion table starts at t = {motion.start_time:g} s: it must "
+                         f"start at t <= 0")
+    if sim.duration > motion.end_time + 1e-12:
+        raise InputError(f"simulation.duration = {sim.duration:g} s runs past the end of the "
+                         f"motion table at t = {motion.end_time:g} s")
+    # the effective gravity must keep the liquid on the bottom: sample the motion densely
+    period = min(motion.shortest_period, sim.duration)
+    n = int(min(200_000, max(200, 40 * sim.duration / period)))
+    for t in np.linspace(0.0, sim.duration, n):
+        kin, acc, _ = motion.tank_state(float(t), sim.gravity)
+        g_eff = kin.gravity - acc[:3]
+        if g_eff[2] >= 0.0:
+            raise InputError(
+                f"motion: at t = {t:.4f} s the tank accelerates downwards faster than gravity "
+                f"(the effective gravity in the tank, {np.round(g_eff, 3).tolist()} m/s^2, "
+                f"points away from the bottom), so the liquid would leave the bottom; keep "
+                f"the vertical acceleration (heave: amplitude * (2 pi / period)^2) below "
+                f"simulation.gravity = {sim.gravity:g} m/s^2")
+
+
+def check_forcing(motion: Motion, sim: Simulation, dt: float) -> None:
+    """A harmonic motion must be resolved by the time step."""
+    if motion.shortest_period < MIN_STEPS_PER_FORCING * dt:
+        raise InputError(
+            f"motion.period = {motion.shortest_period:g} s is shorter than "
+            f"{MIN_STEPS_PER_FORCING} time steps (simulation.dt = {dt:g} s): the step cannot "
+            f"resolve the forcing; give simulation.dt <= "
+            f"{motion.shortest_period / STEPS_PER_PERIOD:.3g} s or a longer period")
+
+
+# ---------------------------------------------------------------------------- coupled
+def initial_configuration(system: System, q0=None, key: str = "structure.q0") -> np.ndarray:
+    """q0 as Pinocchio's configuration (nq,): given as nq values, or, for a model of 1-dof
+    joints, as one angle or position per joint (nv values); default the neutral one."""
+    model = system.model
+    if q0 is None:
+        return system.neutral()
+    names = ", ".join(system.joint_names)
+    sizes = sorted({model.nq, model.nv}) if one_dof_joints(model) else [model.nq]
+    q = checks.vector(key, list(np.asarray(q0, float).reshape(-1)) if isinstance(
+        q0, np.ndarray) else q0, sizes, what=f"joints {names}")
+    if q.size == model.nv and model.nv != model.nq:
+        return configuration(model, q)
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        if jm.nq == jm.nv:
+            continue
+        if joint_kind(model, j) == "continuous":
+            c = q[jm.idx_q:jm.idx_q + 2]
+            if abs(np.hypot(*c) - 1.0) > 1e-6:
+                raise InputError(f"{key}: the continuous joint {model.names[j]!r} takes "
+                                 f"(cos, sin) with cos^2 + sin^2 = 1, got {c.tolist()}; or "
+                                 f"give one angle per joint ({model.nv} values)")
+        elif jm.nq == 7:
+            quat = q[jm.idx_q + 3:jm.idx_q + 7]
+            if abs(np.linalg.norm(quat) - 1.0) > 1e-6:
+                raise InputError(f"{key}: the free-flyer {model.names[j]!r} takes x, y, z, "
+                                 f"qx, qy, qz, qw with a unit quaternion, got {quat.tolist()}")
+        elif jm.nq == 4 and jm.nv == 3:  # planar: x, y, cos, sin
+            c = q[jm.idx_q + 2:jm.idx_q + 4]
+            if abs(np.hypot(*c) - 1.0) > 1e-6:
+                raise InputError(f"{key}: the planar joint {model.names[j]!r} takes x, y, "
+                                 f"cos, sin with cos^2 + sin^2 = 1, got {c.tolist()}")
+    return q
+
+
+def structure_info(system: System) -> StructureInfo:
+    """Column names and units of q and v for ``system``."""
+    model = system.model
+    cfg, cfg_u, dof, dof_u = [], [], [], []
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        if jm.nv == 0:
+            continue
+        name = model.names[j]
+        kind = joint_kind(model, j)
+        if kind in ("revolute", "prismatic"):
+            unit = "rad" if kind == "revolute" else "m"
+            cfg.append(name), cfg_u.append(unit), dof.append(name), dof_u.append(unit)
+        elif kind == "continuous":
+            cfg += [f"{name}.cos", f"{name}.sin"]
+            cfg_u += ["-", "-"]
+            dof.append(name), dof_u.append("rad")
+        elif jm.nq == 7:
+            cfg += [f"{name}.{c}" for c in ("x", "y", "z", "qx", "qy", "qz", "qw")]
+            cfg_u += ["m"] * 3 + ["-"] * 4
+            dof += [f"{name}.{c}" for c in ("vx", "vy", "vz", "wx", "wy", "wz")]
+            dof_u += ["m"] * 3 + ["rad"] * 3
+        else:
+            cfg += [f"{name}[{i}]" for i in range(jm.nq)]
+            cfg_u += ["-"] * jm.nq
+            dof += [f"{name}[{i}]" for i in range(jm.nv)]
+            dof_u += ["-"] * jm.nv
+    return StructureInfo(str(system.urdf), system.root, tuple(str(p) for p in
+                                                                system.package_dirs),
+                         tuple(cfg), tuple(cfg_u), tuple(dof), tuple(dof_u))
+
+
+def run_coupled(system: System, q0=None, v0=None, controller: Controller | None = None,
+                initial: Initial | None = None, simulation: Simulation | None = None,
+                output: Output | None = None, progress: bool = True,
+                callback: Callable[[float, np.ndarray], None] | None = None) -> Result:
+    """Simulate a structure and the liquid it carries, both motions unknown.
+
+    Args:
+        system: a :class:`~sloshpin.structure.System` from :func:`sloshpin.load`; its
+            ``liquid.model`` chooses the liquid model ("bem2d", "frozen", "none").
+        q0: initial configuration, Pinocchio's (nq,), or one angle or position per joint
+            (nv,) for a model of 1-dof joints (default: the neutral configuration).
+        v0: initial velocities (nv,) (default zeros).
+        controller: joint torques (:mod:`sloshpin.control`; default none).
+        initial, simulation, output: as for :func:`run_prescribed`; "level" levels the
+            surface for gravity's tilt in the tank's plane at q0.
+        callback: called as ``callback(t, y)`` after every step, y = [q, v, liquid state].
+
+    Returns:
+        The :class:`~sloshpin.result.Result`, with ``q``, ``v`` and ``qdd``.
+
+    Raises:
+        InputError: bad input, or a tank that is not upright at q0 (before any step).
+    """
+    initial = initial or Initial()
+    sim = simulation or Simulation()
+    output = output or Output()
+    tank = system.tank
+    output.check_probes(tank.width)
+    q0 = initial_configuration(system, q0)
+    v0 = np.zeros(system.nv) if v0 is None else checks.vector(
+        "structure.v0", list(np.asarray(v0, float).reshape(-1)) if isinstance(
+            v0, np.ndarray) else v0, system.nv, what=f"joints {', '.join(system.joint_names)}")
+    model = make_liquid(tank, system.liquid, sim)
+    dt, n_steps, every = _steps(sim, model, output)
+    cm = CoupledModel(system, model, controller, sim.gravity, relax=2.0 * dt)
+    fs = tank_frame_state(cm.model, cm.data, cm.frame, q0, v0, sim.gravity)
+    tilt = math.degrees(tilt_from_upright(fs.placement))
+    if tilt >= 90.0:
+        raise InputError(
+            f"structure.q0: at q0 the tank frame's z axis is {tilt:.1f} degrees from the "
+            f"world's up: the tank is upside down or on its side, and its liquid cannot rest "
+            f"on the bottom; choose q0 with the tank upright, or mount the tank on the URDF "
+            f"with T's z axis up through the liquid (README: A tank on your own URDF)")
+    problem = CoupledProblem(cm, q0, np.asarray(output.probes, float))
+    y0 = problem.initial_state(v0, model.state0(initial, fs.kinematics))
+    samples, outcome, wall = _integrate(problem, model, sim, y0, dt, n_steps, every,
+                                        progress, callback)
+    info = structure_info(system)
+    res = _result(samples, outcome, wall, model, tank, system.liquid, sim, output, dt, {
+        "initial": asdict(initial), "q0": q0.tolist(), "v0": v0.tolist(),
+        "joints": {k: asdict(v) for k, v in system.joints.items()},
+        "controller": repr(controller)}, structure=info)
+    res.q = _stack(samples, "q", (system.nq,))
+    res.v = _stack(samples, "v", (system.nv,))
+    res.qdd = _stack(samples, "qdd", (system.nv,))
+    res.summary["joint_names"] = system.joint_names
+    if tilt > 0.5:
+        res.summary["initial_tilt_deg"] = tilt
+    cart = spring_cart(system, q0)
+    if cart is not None:
+        res.summary["spring_cart"] = cart
+    _motion_reports(system, cm.controller, model, res, sim.gravity)
+    return res
+
+
+def _motion_reports(system: System, controller: Controller, liquid: LiquidModel, res: Result,
+                    gravity: float) -> None:
+    """Add planar_motion (and, for a controller with a reference, tracking and q_ref)."""
+    planar = planar_motion(system, res.q, res.v, res.qdd, gravity, 0.5 * system.tank.width)
+    if planar is not None:
+        err = planar["planar_motion_error"]
+        res.summary["planar_motion_error"] = err
+        res.summary["planar_motion"] = planar
+        if liquid.planar and err is not None and err > PLANAR_WARNING:
+            res.summary["warnings"].append(
+                f"the tank's motion left its x-z plane (planar_motion_error = {err:.2f}: the "
+                f"out-of-plane accelerations are {100 * err:.0f} % of the in-plane ones): that "
+                f"part moves the liquid as a rigid body; sloshing across the tank's depth is "
+                f"not modelled")
+    if controller.reference is not None and len(res.t):
+        res.summary["tracking"], res.q_ref = tracking(system, controller.reference, res.t,
+                                                      res.q)
+
+
+__all__ = ["coordinates", "run_coupled", "run_prescribed", "time_step"]

@@ -1,0 +1,243 @@
+"""Run settings (initial condition, numerics, output): the one home of defaults and key texts.
+
+Every scenario key that maps to a dataclass field is declared with :func:`key`, which keeps
+its default, units and allowed range together. The scenario reader, the error messages,
+``sloshpin keys`` and the README's key tables are all generated from these declarations
+(``tests/test_schema.py`` checks the README against them).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from . import checks
+from .errors import InputError
+
+REQUIRED = dataclasses.MISSING
+LIQUID_MODELS = ("bem2d", "frozen", "none")
+METHODS = ("rk4", "RK45", "DOP853", "Radau", "BDF", "LSODA")
+SURFACES = ("flat", "level", "mode1", "mode")
+VELOCITIES = ("with-tank", "rest")
+MAX_ELEMENTS = 2000
+MAX_STEPS = 10_000_000  # a run of more steps takes days: refused, with the count
+
+
+def key(default: Any = REQUIRED, *, units: str, allowed: str, shown: str | None = None):
+    """A dataclass field that is also a scenario key.
+
+    Args:
+        default: the default (omit for a required key).
+        units: SI units ("-" for none).
+        allowed: the allowed values and what the key means, as users read it.
+        shown: how the default is shown when it is not a plain value (e.g. "T_1 / 50").
+    """
+    meta = {"units": units, "allowed": allowed, "shown": shown}
+    if default is REQUIRED:
+        return dataclasses.field(metadata=meta)
+    return dataclasses.field(default=default, metadata=meta)
+
+
+@dataclass(frozen=True)
+class KeyDoc:
+    """One key of a scenario table, for messages, ``sloshpin keys`` and the README."""
+
+    name: str
+    units: str
+    default: str
+    allowed: str
+
+
+def key_docs(cls) -> list[KeyDoc]:
+    """The documented keys of a settings or parameter dataclass, in declaration order."""
+    out = []
+    for f in dataclasses.fields(cls):
+        if "allowed" not in f.metadata:
+            continue
+        if f.metadata["shown"] is not None:
+            default = f.metadata["shown"]
+        elif f.default is REQUIRED:
+            default = "required"
+        else:
+            default = _show(f.default)
+        out.append(KeyDoc(f.name, f.metadata["units"], default, f.metadata["allowed"]))
+    return out
+
+
+def _show(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return f'`"{v}"`'
+    if isinstance(v, tuple):
+        return "`[]`" if not v else f"`{list(v)}`"
+    if isinstance(v, float):
+        return f"{v:g}"
+    return str(v)
+
+
+@dataclass(frozen=True)
+class Initial:
+    """Initial condition of the liquid.
+
+    Attributes:
+        surface: "flat" (xi = fill in the tank frame), "level" (horizontal in the world for
+            the tank's initial tilt), "mode1" (fill + surface_amplitude times the first
+            sloshing mode, + at the left wall) or "mode" (mode number ``mode``).
+        surface_amplitude: m, for "mode1" / "mode".
+        mode: mode number for surface = "mode".
+        velocity: "with-tank" (no motion relative to the tank at t = 0, the paper's "zero
+            local velocities") or "rest" (liquid at absolute rest while the tank moves).
+    """
+
+    surface: str = key("flat", units="-", allowed=(
+        '`"flat"`: xi = fill in the tank frame; `"level"`: horizontal in the world for the '
+        'tank\'s tilt at t = 0; `"mode1"`: fill + surface_amplitude cos(pi x / width), x from '
+        'the left wall (the first sloshing mode, + at the left wall); `"mode"`: the same with '
+        'mode number `mode`'))
+    surface_amplitude: float = key(0.0, units="m", allowed=(
+        'for `"mode1"` and `"mode"` only: the elevation at the left wall; the surface must '
+        'stay between the bottom and the lid'))
+    mode: int = key(1, units="-", allowed='integer >= 1, for `surface = "mode"` only')
+    velocity: str = key("with-tank", units="-", allowed=(
+        '`"with-tank"`: no motion relative to the tank at t = 0 (the paper\'s "zero local '
+        'velocities"); `"rest"`: the liquid at absolute rest while the tank already moves '
+        '(an impulsive start)'))
+
+    def __post_init__(self) -> None:
+        checks.choice("initial.surface", self.surface, SURFACES)
+        checks.choice("initial.velocity", self.velocity, VELOCITIES)
+        object.__setattr__(self, "surface_amplitude", checks.number(
+            "initial.surface_amplitude", self.surface_amplitude, units="m"))
+        checks.integer("initial.mode", self.mode, 1, 1000)
+        if self.surface_amplitude != 0.0 and self.surface not in ("mode1", "mode"):
+            raise InputError(f"initial.surface_amplitude applies to surface = 'mode1' or "
+                             f"'mode' only; remove it or set the surface (got surface = "
+                             f"{self.surface!r})")
+        if self.mode != 1 and self.surface != "mode":
+            raise InputError(f"initial.mode applies to surface = 'mode' only (got surface = "
+                             f"{self.surface!r})")
+
+    @property
+    def mode_number(self) -> int:
+        """The mode of surface = "mode1" or "mode"."""
+        return 1 if self.surface == "mode1" else self.mode
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """Numerical settings of a run.
+
+    Attributes:
+        duration: simulated time, s (> 0).
+        dt: time step, s, for method "rk4"; None gives the default of
+            :func:`sloshpin.runs.time_step` (T_1 / 50, shortened where RK4's stability, the
+            forcing or the duration needs it). For the adaptive methods, the interval between
+            smoothing passes and state checks.
+        method: "rk4" (classical fixed-step Runge-Kutta) or a scipy ``solve_ivp`` method.
+        tolerance: relative tolerance of the adaptive methods (absolute: tolerance times the
+            fill depth).
+        elements: free-surface elements N of the BEM.
+        gravity: g, m/s^2, along the world's -z axis.
+        smoothing_every: apply the paper's smoothing every this many steps (0: never).
+        max_slope: stop when |dxi/dx| exceeds this (an Eulerian surface cannot overturn).
+    """
+
+    duration: float = key(10.0, units="s", allowed="> 0")
+    dt: float | None = key(None, units="s", shown="T_1 / 50", allowed=(
+        "> 0; the time step of `\"rk4\"`, shortened so that `duration` is a whole number of "
+        "steps (T_1 = 2 pi / omega_1, the first sloshing period). The default is also "
+        "shortened to 2 / omega_max, omega_max^2 = g pi elements / width, where RK4's "
+        "stability needs it, to a 50th of the shortest period of a harmonic motion, and to "
+        "duration / 20. For the adaptive methods, the interval at which the integrator is "
+        "restarted and the state checked; smoothing counts these intervals"))
+    method: str = key("rk4", units="-", allowed=(
+        '`"rk4"` (classical fixed-step Runge-Kutta) or a scipy `solve_ivp` method: `"RK45"`, '
+        '`"DOP853"` (explicit), `"Radau"`, `"BDF"`, `"LSODA"` (implicit)'))
+    tolerance: float = key(1e-6, units="-", allowed=(
+        "0 < tolerance <= 0.1; relative tolerance of the adaptive methods (absolute: "
+        "tolerance * fill)"))
+    elements: int = key(40, units="-", allowed=(
+        f"integer 8 to {MAX_ELEMENTS}; free-surface elements N (the bottom gets N too; each "
+        "wall the free-surface spacing over the still depth, at least 0.4 N, graded finer "
+        "towards the free surface)"))
+    gravity: float = key(9.81, units="m/s^2", allowed=(
+        "> 0, along the world's -z axis (the paper's cases use 9.8)"))
+    smoothing_every: int = key(5, units="steps", allowed=(
+        "integer >= 0; apply the paper's smoothing every this many steps, 0 = never"))
+    max_slope: float = key(5.0, units="-", allowed=(
+        "> 0; stop when the surface slope \\|dxi/dx\\| exceeds it"))
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "duration",
+                           checks.positive("simulation.duration", self.duration, "s"))
+        if self.dt is not None:
+            object.__setattr__(self, "dt", checks.positive("simulation.dt", self.dt, "s"))
+            if self.duration / self.dt > MAX_STEPS:
+                raise InputError(
+                    f"simulation.dt = {self.dt:g} s makes {self.duration / self.dt:.3g} steps "
+                    f"over simulation.duration = {self.duration:g} s; at most {MAX_STEPS:.0e} "
+                    f"steps are allowed (a longer run takes days): raise simulation.dt or "
+                    f"shorten simulation.duration")
+        checks.choice("simulation.method", self.method, METHODS)
+        object.__setattr__(self, "tolerance", checks.number(
+            "simulation.tolerance", self.tolerance, 0.0, 0.1, lo_open=True))
+        checks.integer("simulation.elements", self.elements, 8, MAX_ELEMENTS)
+        object.__setattr__(self, "gravity",
+                           checks.positive("simulation.gravity", self.gravity, "m/s^2"))
+        checks.integer("simulation.smoothing_every", self.smoothing_every, 0, 10**9)
+        object.__setattr__(self, "max_slope",
+                           checks.positive("simulation.max_slope", self.max_slope))
+
+
+@dataclass(frozen=True)
+class Output:
+    """What a run records.
+
+    Attributes:
+        probes: x positions of wave probes, m from the tank's left wall, in [0, width]
+            (checked against the tank when the run starts).
+        sample_interval: s between recorded samples; None: about 0.02 s (a whole number of
+            time steps).
+        plots: write PNG plots when saving from the CLI.
+        html: write DIR/animation.html when saving from the CLI.
+        html_light: make that file lighter (collision meshes, at most 25 frames/s).
+    """
+
+    probes: tuple[float, ...] = key((), units="m", allowed=(
+        "list of wave-probe positions, x from the left wall, each in [0, width]"))
+    sample_interval: float | None = key(None, units="s", shown="about 0.02", allowed=(
+        "> 0; rounded to a whole number of time steps"))
+    plots: bool = key(True, units="-", allowed=(
+        "write the PNG plots (`sloshpin run --no-plots` overrides it)"))
+    html: bool = key(False, units="-", allowed=(
+        "also write `DIR/animation.html` (`--html` does the same)"))
+    html_light: bool = key(False, units="-", allowed=(
+        "make that file lighter: collision meshes, at most 25 frames/s (`--light`)"))
+
+    def __post_init__(self) -> None:
+        probes = checks.vector("output.probes", self.probes, what="m from the left wall")
+        object.__setattr__(self, "probes", tuple(float(p) for p in probes))
+        if self.sample_interval is not None:
+            object.__setattr__(self, "sample_interval", checks.positive(
+                "output.sample_interval", self.sample_interval, "s"))
+        for name in ("plots", "html", "html_light"):
+            checks.boolean(f"output.{name}", getattr(self, name))
+
+    def check_probes(self, width: float) -> None:
+        """Every probe inside the tank, [0, width] m from the left wall."""
+        for i, p in enumerate(self.probes):
+            if not 0.0 <= p <= width:
+                raise InputError(f"output.probes[{i}] = {p:g} m is outside the tank: probes "
+                                 f"are x from the left wall, in [0, tank.width = {width:g}] m")
+
+
+def sample_every(output: Output, dt: float, n_steps: int) -> int:
+    """Steps between recorded samples: output.sample_interval (default 0.02 s) in steps."""
+    interval = output.sample_interval or 0.02
+    ratio = interval / dt
+    if not math.isfinite(ratio):
+        return n_steps
+    return int(min(max(1, round(ratio)), max(n_steps, 1)))
