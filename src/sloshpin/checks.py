@@ -26,9 +26,9 @@ def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
     if lo is None and hi is None:
         return "a finite number"
     if hi is None:
-        return f"{'>' if lo_open else '>='} {lo:g}"
+        return f"a finite number {'>' if lo_open else '>='} {lo:g}"
     if lo is None:
-        return f"{'<' if hi_open else '<='} {hi:g}"
+        return f"a finite number {'<' if hi_open else '<='} {hi:g}"
     return f"in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
 
 
@@ -38,14 +38,23 @@ def number(key: str, value: Any, lo: float | None = None, hi: float | None = Non
     rng = _range_text(lo, hi, lo_open, hi_open)
     unit = f" {units}" if units else ""
     if not is_number(value):
-        raise InputError(f"{key} must be a number ({rng}{unit}), got {value!r}")
-    v = float(value)
+        raise InputError(f"{key} must be a number ({rng.removeprefix('a finite number ')}"
+                         f"{unit}), got {value!r}")
+    v = _float(value)
     bad = (not math.isfinite(v)
            or (lo is not None and (v <= lo if lo_open else v < lo))
            or (hi is not None and (v >= hi if hi_open else v > hi)))
     if bad:
         raise InputError(f"{key} must be {rng}{unit}, got {value!r}")
     return v
+
+
+def _float(value: Any) -> float:
+    """float(value), inf for an integer too large for a float (TOML allows any size)."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf
 
 
 def positive(key: str, value: Any, units: str = "") -> float:
@@ -94,7 +103,7 @@ def vector(key: str, value: Any, size: int | Sequence[int] | None = None, *,
     if isinstance(value, (str, bytes, dict)) or not isinstance(
             value, (Sequence, np.ndarray)) or not all(is_number(x) for x in value):
         raise InputError(f"{key} must be {desc}, got {value!r}")
-    v = np.array([float(x) for x in value], float)
+    v = np.array([_float(x) for x in value], float)
     if (sizes and v.size not in sizes) or not np.all(np.isfinite(v)) or (
             lo is not None and np.any(v < lo)):
         raise InputError(f"{key} must be {desc}, got {value!r}")

@@ -156,8 +156,9 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
     output.check_probes(tank.width)
     check_motion(motion, sim)
     model = make_liquid(tank, liquid, sim)
+    check_forcing(motion, sim, time_step(sim, model, motion), model)
     dt, n_steps, every = _steps(sim, model, output, motion)
-    check_forcing(motion, sim, dt)
+    check_forcing(motion, sim, dt, model)
     problem = PrescribedProblem(model, motion, np.asarray(output.probes, float), sim.gravity)
     kin0 = problem.kinematics(0.0)[0]
     y0 = model.state0(initial, kin0)
@@ -190,8 +191,14 @@ def check_motion(motion: Motion, sim: Simulation) -> None:
                 f"simulation.gravity = {sim.gravity:g} m/s^2")
 
 
-def check_forcing(motion: Motion, sim: Simulation, dt: float) -> None:
-    """A harmonic motion must be resolved by the time step."""
+def check_forcing(motion: Motion, sim: Simulation, dt: float, liquid: LiquidModel) -> None:
+    """A harmonic motion must be resolved by the time step and by the liquid's mesh."""
+    shortest_wave = math.pi * liquid.stable_step()  # 2 pi / omega_max
+    if motion.shortest_period < shortest_wave:
+        raise InputError(
+            f"motion.period = {motion.shortest_period:g} s is shorter than the period of the "
+            f"shortest wave the liquid's mesh carries ({shortest_wave:.3g} s at "
+            f"simulation.elements = {sim.elements}): the model cannot resolve the forcing")
     if motion.shortest_period < MIN_STEPS_PER_FORCING * dt:
         raise InputError(
             f"motion.period = {motion.shortest_period:g} s is shorter than "

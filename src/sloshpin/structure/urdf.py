@@ -16,8 +16,13 @@ liquid enters through the coupling.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.metadata
+import io
 import math
+import os
+import sys
+import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -138,6 +143,28 @@ def _floats(where: str, key: str, text: str | None, n: int, default=None):
     return vals
 
 
+@contextlib.contextmanager
+def _stderr_to(sink: io.BytesIO):
+    """Collect what C++ code (urdfdom) prints on file descriptor 2, instead of letting it
+    reach the terminal: the error message then says it, once."""
+    try:
+        fd = sys.stderr.fileno()
+    except (AttributeError, OSError, ValueError):  # no real stderr (an IDE, a test capture)
+        yield sink
+        return
+    sys.stderr.flush()
+    saved = os.dup(fd)
+    with tempfile.TemporaryFile() as tmp:
+        os.dup2(tmp.fileno(), fd)
+        try:
+            yield sink
+        finally:
+            os.dup2(saved, fd)
+            os.close(saved)
+            tmp.seek(0)
+            sink.write(tmp.read())
+
+
 def read_tank_element(urdf: Path) -> tuple[str, Tank, Liquid, pin.SE3]:
     """Parse ``<sloshpin:tank>``: (link name, tank, liquid, offset of T in the link frame)."""
     try:
@@ -204,13 +231,17 @@ def load(urdf_path: str | Path, package_dirs: list[str | Path] | None = None,
         raise InputError(f"{urdf_path}: cannot read the URDF: {kind}")
     link, tank, liquid, offset = read_tank_element(urdf)
     try:
-        if root == "fixed":
-            model = pin.buildModelFromUrdf(str(urdf))
-        else:
-            joint = pin.JointModelFreeFlyer() if root == "free-flyer" else pin.JointModelPlanar()
-            model = pin.buildModelFromUrdf(str(urdf), joint)
+        with _stderr_to(io.BytesIO()) as said:
+            if root == "fixed":
+                model = pin.buildModelFromUrdf(str(urdf))
+            else:
+                joint = (pin.JointModelFreeFlyer() if root == "free-flyer"
+                         else pin.JointModelPlanar())
+                model = pin.buildModelFromUrdf(str(urdf), joint)
     except (RuntimeError, ValueError) as e:
-        raise InputError(f"{urdf}: Pinocchio cannot read this URDF: {e}") from None
+        detail = " ".join(said.getvalue().decode(errors="replace").split())
+        raise InputError(f"{urdf}: Pinocchio cannot read this URDF: {e}"
+                         + (f" ({detail})" if detail else "")) from None
     links = sorted({f.name for f in model.frames if f.type == pin.FrameType.BODY})
     if link not in links:
         what = "a joint's name, not a link's" if model.existJointName(link) else "no such link"

@@ -38,6 +38,8 @@ from .surface import derivative_matrix, mode_shape, smoothing_matrix, trapezoid_
 
 IN_PLANE = np.array([0, 2, 4])  # (f_x, f_z, m_y) / (a_x, a_z, alpha_y) in a 6-vector
 MAX_WALL_ELEMENTS = 4000  # per wall; more would take gigabytes for the BEM matrix
+# still depth over width: outside, the elements' aspect ratios (thousands) wreck the BEM
+MIN_ASPECT, MAX_ASPECT = 0.01, 100.0
 # 3-point Gauss-Legendre on [0, 1]: exact for the cubic moments of the liquid's section
 _GX, _GW = np.polynomial.legendre.leggauss(3)
 _GAUSS_S, _GAUSS_W = 0.5 * (1.0 + _GX), 0.5 * _GW
@@ -70,10 +72,15 @@ class Discretisation:
 
     def wall_count(self, tank: Tank) -> int:
         """Elements on each side wall for ``tank``; InputError if absurdly many."""
+        ratio = tank.fill / tank.width
+        if not MIN_ASPECT <= ratio <= MAX_ASPECT:
+            raise InputError(
+                f"tank.fill / tank.width = {ratio:.3g} is outside the range the 2D BEM "
+                f"represents, [{MIN_ASPECT:g}, {MAX_ASPECT:g}] (tank.fill = {tank.fill:g} m, "
+                f"tank.width = {tank.width:g} m)")
         if self.wall_elements is not None:
             return self.wall_elements
         n = self.elements
-        ratio = tank.fill / tank.width
         count = max(math.ceil(0.4 * n), round(ratio * n)) if ratio * n < 1e9 else math.inf
         if count > MAX_WALL_ELEMENTS:
             raise InputError(
@@ -118,6 +125,10 @@ class PlaneEvaluation:
         kinetic, potential: liquid energy, J (PHYSICS.md section 6; potential relative to
             the still liquid in the tank at the world origin).
         volume: liquid area times depth, m^3.
+        fields: with ``fields=True``: ``points`` (M, 2) the boundary points (x, z) in T,
+            ``phi`` (M,) the potential there, ``psi`` (M, 4) the columns of
+            psi = dPhi/dt at fixed tank coordinates = psi[:, 0] + psi[:, 1:] @ (a_x, a_z,
+            alpha_y) (m^2/s^2).
     """
 
     rates: np.ndarray
@@ -126,6 +137,7 @@ class PlaneEvaluation:
     kinetic: float = math.nan
     potential: float = math.nan
     volume: float = math.nan
+    fields: dict | None = None
 
 
 class Bem2dLiquid(LiquidModel):
@@ -205,6 +217,10 @@ class Bem2dLiquid(LiquidModel):
     def state0(self, initial: Initial, kin: TankKinematics) -> np.ndarray:
         """[xi, Phi] at t = 0; "level" uses the in-plane tilt of gravity in T."""
         kind = "mode" if initial.surface in ("mode1", "mode") else initial.surface
+        if kind == "mode" and initial.mode_number > self.disc.elements // 4:
+            raise InputError(f"initial.mode = {initial.mode_number} is finer than the mesh "
+                             f"resolves (at most elements / 4 = {self.disc.elements // 4} at "
+                             f"simulation.elements = {self.disc.elements})")
         g = kin.gravity
         theta = math.atan2(g[0], -g[2])  # the tilt about T's y that gravity shows in the plane
         xi = self.initial_surface(kind, initial.surface_amplitude, initial.mode_number, theta)
@@ -317,7 +333,7 @@ class Bem2dLiquid(LiquidModel):
         return out
 
     def evaluate_plane(self, y: np.ndarray, kin: PlaneKinematics, wrench: bool = False,
-                       energy: bool | None = None) -> PlaneEvaluation:
+                       energy: bool | None = None, fields: bool = False) -> PlaneEvaluation:
         """Rates of the state, and optionally the in-plane wrench W0 + H (a_x, a_z, alpha_y).
 
         ``energy`` (default: as ``wrench``) also computes the energies and the volume.
@@ -392,12 +408,15 @@ class Bem2dLiquid(LiquidModel):
         rates = np.concatenate([xi_t, phi_t])
         if not wrench:
             return PlaneEvaluation(rates=rates)
-        w0, hmat = self._wrench(prob, psi_fs, phi_all, big_l, gpot, slot_xy, kin)
+        w0, hmat, psi_pts = self._wrench(prob, psi_fs, phi_all, big_l, gpot, slot_xy, kin)
+        extra = None if not fields else {"points": point_xy.copy(), "phi": phi_all.copy(),
+                                         "psi": psi_pts}
         if energy is False:
-            return PlaneEvaluation(rates=rates, w0=w0, h=hmat)
+            return PlaneEvaluation(rates=rates, w0=w0, h=hmat, fields=extra)
         kinetic, potential, area = self._energy(xi, phi_all, q_fs, q_wall, elen, kin)
         return PlaneEvaluation(rates=rates, w0=w0, h=hmat, kinetic=kinetic,
-                               potential=potential, volume=area * self.tank.depth)
+                               potential=potential, volume=area * self.tank.depth,
+                               fields=extra)
 
     def _energy(self, xi, phi_all, q_fs, q_wall, elen, kin):
         """Liquid kinetic and potential energy (J) and area (m^2), PHYSICS.md section 6."""
@@ -477,7 +496,7 @@ class Bem2dLiquid(LiquidModel):
         fz = nrm[:, 1:] * f_int
         my = nrm[:, :1] * pz_int - nrm[:, 1:] * px_int
         w = self.tank.depth * np.array([fx.sum(0), fz.sum(0), my.sum(0)])  # (3, 4)
-        return w[:, 0], w[:, 1:]
+        return w[:, 0], w[:, 1:], psi_pts
 
     # ------------------------------------------------------------------ protocol
     def section_inertia(self, xi: np.ndarray) -> np.ndarray:
