@@ -33,6 +33,7 @@ _API = {
     "payload_model": "control",
     "CoupledModel": "coupling",
     "run_prescribed": "runs", "run_coupled": "runs", "time_step": "runs",
+    "initial_configuration": "runs",
     "Result": "result", "StructureInfo": "result",
     "Scenario": "io.scenario", "load_scenario": "io.scenario", "run": "io.scenario",
     "save_result": "io.files", "load_result": "io.files",

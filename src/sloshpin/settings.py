@@ -74,7 +74,7 @@ def _show(v: Any) -> str:
     if isinstance(v, tuple):
         return "`[]`" if not v else f"`{list(v)}`"
     if isinstance(v, float):
-        return f"{v:g}"
+        return f"{v:g}".replace("e-0", "e-").replace("e+0", "e")
     return str(v)
 
 

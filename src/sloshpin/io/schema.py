@@ -126,3 +126,32 @@ def listing() -> str:
                        f"{text}")
         out.append("")
     return "\n".join(out)
+
+
+_BEGIN, _END = "<!-- keys: {} -->", "<!-- /keys -->"
+
+
+def update_readme(text: str) -> str:
+    """``text`` with every block between ``<!-- keys: TABLE -->`` and ``<!-- /keys -->``
+    replaced by :func:`markdown` of TABLE (the README's key tables are generated)."""
+    out, rest = [], text
+    while True:
+        start = rest.find("<!-- keys: ")
+        if start < 0:
+            out.append(rest)
+            return "".join(out)
+        head_end = rest.index("-->", start) + 3
+        table = rest[start + len("<!-- keys: "):head_end - 3].strip()
+        end = rest.index(_END, head_end)
+        out.append(rest[:start])
+        out.append(f"{_BEGIN.format(table)}\n{markdown(table)}\n{_END}")
+        rest = rest[end + len(_END):]
+
+
+if __name__ == "__main__":  # python -m sloshpin.io.schema README.md: regenerate its tables
+    import sys
+    from pathlib import Path
+
+    for name in sys.argv[1:]:
+        p = Path(name)
+        p.write_text(update_readme(p.read_text(encoding="utf-8")), encoding="utf-8")
