@@ -1,11 +1,25 @@
 """Linear coupled theory: a structure carrying a sloshing 2D rectangular tank (test oracle).
 
-An independent implementation (numpy/scipy only, nothing from ``sloshpin``) of the exact
-linear equivalent mechanical model of PHYSICS.md section 3, coupled to a linear(ised)
-structure through a Lagrangian. It is what the coupled-simulation tests hold the nonlinear
-BEM + Pinocchio coupling against at small amplitude, and it reproduces the numbers that
-PHYSICS.md section 5 quotes (spring-cart 4.0823 / 7.3321 rad/s, M' = 606 kg; pendulum
-4.3648 / 18.035 rad/s, rigid-liquid pendulum 4.3638 rad/s).
+An independent implementation (numpy, scipy and Pinocchio; this module never imports
+``sloshpin``) of the exact linear equivalent mechanical model of PHYSICS.md section 3, coupled
+to a linear(ised) structure through a Lagrangian. It is what the coupled-simulation tests hold
+the nonlinear BEM + Pinocchio coupling against at small amplitude, and it reproduces the
+numbers that PHYSICS.md section 5 quotes (spring-cart 4.0823 / 7.3321 rad/s, M' = 606 kg;
+pendulum 4.3648 / 18.035 rad/s, rigid-liquid pendulum 4.3638 rad/s).
+
+What it shares with sloshpin, plainly:
+- ``spring_cart``, ``pendulum``, ``equivalent_model``, ``couple``, ``response`` and the rest
+  of the linear model: nothing (numbers typed from PHYSICS.md 5 and the URDF comments).
+- ``read_urdf_tank``, ``urdf_structure``, ``rigid_liquid_model`` (a structure linearised
+  about a pose, e.g. the UR5 of tests/test_ur5_linear.py): nothing; the URDF file is read
+  by ``pin.buildModelFromUrdf`` and its ``<sloshpin:tank>`` element by ElementTree.
+- ``forced_wall_elevation(system, res, ...)``: the run's t, q, v, qdd (by design: it drives
+  the linear modal equations with the run's own tank motion). Given a ``UrdfTank`` it
+  shares nothing else. Given a sloshpin ``System`` (as tests/test_carry.py and
+  tests/test_coupled_runs.py pass it) it also takes from sloshpin the Pinocchio model
+  (``system.model``), the tank frame (``system.tank_frame``) and the tank and liquid
+  parameters (``system.tank``, ``system.liquid``); tests/test_ur5_linear.py checks that
+  these equal ``read_urdf_tank``'s for every bundled URDF (and one with an xyz/rpy offset).
 
 Conventions
 -----------
@@ -102,6 +116,24 @@ out the slosh masses statically (x_n = g q / omega_n^2, the surface level in the
 subtracts g sum m_n g / omega_n^2 = g m_l b^2 / (12 h), the free surface's metacentric
 reduction. The pendulum needs every pitch term: the heights d_n (through alpha_n and the
 moment of the springs), S_x and J_O about O, and the tilt coupling g m_n of each mass.
+
+Out of the slosh plane (a 3D structure such as an arm, ``LinearStructure.out``)
+-----------------------------------------------------------------------------------
+The liquid is carried as a rigid box there, as sloshpin states its model: with
+(v_y, w_x, w_z) = out . q the displacement of O along T's y and the rotations about T's x
+and z, its centroid (h/2 below O) moves along T's y by v_y + (h/2) w_x, so
+
+    T += (1/2) m_l (v_y' + (h/2) w_x')^2 + (1/2) m_l (E^2 + h^2)/12 w_x'^2
+         + (1/2) m_l (b^2 + E^2)/12 w_z'^2
+    V += (1/2) g m_l (h/2) w_x^2                       (a rolled box lifts its weight)
+
+The box is symmetric about the slosh plane, so these terms do not couple with the in-plane
+ones at linear order. ``urdf_structure`` builds a LinearStructure about a pose q0 from
+Pinocchio alone (its docstring: M = crba, the LOCAL Jacobian of T moved to O, the Hessians of
+the potential energy and of O's height by central differences), and ``couple`` of it with
+the equivalent model has the mass and stiffness of Pinocchio's model with the still liquid
+appended as a rigid box, but for the ideal liquid's pitch inertia (J_O + sum m_n d_n^2 in
+place of the box's): tests/test_ur5_linear.py checks this to round-off.
 
 Housner (1957, 1963): the same cart coupled to his approximate two-mass model (L = b/2,
 PHYSICS.md 3), for comparison with Fig. 6 of the paper.
@@ -274,6 +306,10 @@ class LinearStructure:
         per unit q (length n each).
     Hy: Hessian of the world height of O with respect to q (n x n).
     names: coordinate names.
+    out: None for a planar structure, else 3 x n: the motion out of the slosh plane per unit
+        q, rows (displacement of O along the tank's out-of-plane axis, T's y; rotation about
+        T's x; rotation about T's z), in which the liquid is carried as a rigid body (module
+        docstring, "Out of the slosh plane").
     """
 
     M: np.ndarray
@@ -284,13 +320,15 @@ class LinearStructure:
     c: np.ndarray
     Hy: np.ndarray
     names: tuple[str, ...]
+    out: np.ndarray | None = None
 
 
 def _mat(x, n) -> np.ndarray:
     return np.asarray(x, float).reshape(n, n)
 
 
-def linear_structure(M, C, K, a, beta, c=None, Hy=None, names=None) -> LinearStructure:
+def linear_structure(M, C, K, a, beta, c=None, Hy=None, names=None, out=None
+                     ) -> LinearStructure:
     """Builds a LinearStructure from array-likes (scalars allowed for one coordinate)."""
     a = np.atleast_1d(np.asarray(a, float))
     n = a.size
@@ -299,7 +337,8 @@ def linear_structure(M, C, K, a, beta, c=None, Hy=None, names=None) -> LinearStr
         beta=np.atleast_1d(np.asarray(beta, float)),
         c=np.zeros(n) if c is None else np.atleast_1d(np.asarray(c, float)),
         Hy=np.zeros((n, n)) if Hy is None else _mat(Hy, n),
-        names=tuple(names) if names is not None else tuple(f"q{i}" for i in range(n)))
+        names=tuple(names) if names is not None else tuple(f"q{i}" for i in range(n)),
+        out=None if out is None else np.asarray(out, float).reshape(3, n))
 
 
 # ------------------------------------------------------------------ the coupled system
@@ -360,6 +399,16 @@ def couple(structure: LinearStructure, liquid: EquivalentModel | None, damping: 
             + (alpha * lq.m_n[None, :]) @ alpha.T)
     k_qq = (s.K + lq.g * lq.m_l * s.Hy
             + lq.g * (s_x + float(np.sum(lq.m_n * d))) * np.outer(s.beta, s.beta))
+    if s.out is not None:
+        # out of the slosh plane the liquid is a rigid box: its centroid h/2 below O moves
+        # along T's y with v_y + (h/2) omega_x; roll and yaw inertias about the centroid
+        v_y, w_x, w_z = s.out
+        d_c = 0.5 * lq.h
+        lat = v_y + d_c * w_x
+        m_qq = m_qq + lq.m_l * (np.outer(lat, lat)
+                                + (lq.E ** 2 + lq.h ** 2) / 12.0 * np.outer(w_x, w_x)
+                                + (lq.b ** 2 + lq.E ** 2) / 12.0 * np.outer(w_z, w_z))
+        k_qq = k_qq + lq.g * lq.m_l * d_c * np.outer(w_x, w_x)   # a rolled box lifts its weight
     big_m = np.zeros((nq + nm, nq + nm))
     big_k = np.zeros_like(big_m)
     big_c = np.zeros_like(big_m)
@@ -434,6 +483,186 @@ def pendulum(I: float = 0.4, M: float = 1.95, d: float = 0.4, C: float = 0.01,  
         return couple(linear_structure(I, C, M * g * d, a=-r_o, beta=-1.0, names=("pivot",)),
                       None)
     raise ValueError(f"model must be exact, rigid or none, not {model!r}")
+
+
+# ------------------------------------------------- structures read from a URDF (Pinocchio)
+SLOSHPIN_NS = "https://sloshpin.dev/urdf"
+
+
+@dataclass(frozen=True)
+class UrdfTank:
+    """A structure carrying a tank, read from the URDF file itself (not through sloshpin).
+
+    model: ``pin.buildModelFromUrdf(urdf)`` (the structure and the tank's walls, no liquid),
+        gravity along -z, with two frames added: "oracle_T" (the tank frame T: the link named
+        by the ``<sloshpin:tank>`` element, offset by its xyz/rpy) and "oracle_O" (O, the
+        centre of the still surface, ``fill`` above T's origin along T's z).
+    frame_T, frame_O: their ids. width ... damping: the element's attributes (density
+        defaults to 1000, damping to 0, as the README states).
+    """
+
+    urdf: str
+    model: pin.Model
+    frame_T: int
+    frame_O: int
+    width: float
+    height: float
+    depth: float
+    fill: float
+    density: float
+    damping: float
+
+    @property
+    def mass(self) -> float:
+        """The liquid's mass rho b h E, kg."""
+        return self.density * self.width * self.fill * self.depth
+
+    @property
+    def joint_names(self) -> list[str]:
+        m = self.model
+        return [m.names[j] for j in range(1, m.njoints) if m.joints[j].nv > 0]
+
+    def equivalent_model(self, g: float = G, n_modes: int = 40) -> EquivalentModel:
+        return equivalent_model(self.width, self.fill, self.depth, self.density, g, n_modes)
+
+
+def read_urdf_tank(urdf, g: float = G) -> UrdfTank:
+    """Reads the structure with Pinocchio and the ``<sloshpin:tank>`` element with ElementTree.
+
+    The tank frame is the element's link frame times (xyz, rpy) (URDF convention: fixed-axis
+    roll, pitch, yaw).
+    """
+    import xml.etree.ElementTree as ET
+
+    path = str(urdf)
+    el = ET.parse(path).getroot().find(f"{{{SLOSHPIN_NS}}}tank")
+    if el is None:
+        raise ValueError(f"{path}: no <sloshpin:tank> element")
+
+    def num(key, default=None):
+        val = el.get(key)
+        if val is None:
+            if default is None:
+                raise ValueError(f"{path}: <sloshpin:tank> needs {key}")
+            return float(default)
+        return float(val)
+
+    def vec(key):
+        return np.array([float(x) for x in el.get(key, "0 0 0").split()])
+
+    model = pin.buildModelFromUrdf(path)
+    model.gravity = pin.Motion(np.array([0.0, 0.0, -g]), np.zeros(3))
+    link = model.frames[model.getFrameId(el.get("link"), pin.FrameType.BODY)]
+    offset = pin.SE3(pin.rpy.rpyToMatrix(*vec("rpy")), vec("xyz"))
+    fill = num("fill")
+    place_t = link.placement * offset
+    f_t = model.addFrame(pin.Frame("oracle_T", link.parentJoint, place_t,
+                                   pin.FrameType.OP_FRAME), False)
+    f_o = model.addFrame(pin.Frame("oracle_O", link.parentJoint,
+                                   place_t * pin.SE3(np.eye(3), np.array([0.0, 0.0, fill])),
+                                   pin.FrameType.OP_FRAME), False)
+    return UrdfTank(urdf=path, model=model, frame_T=f_t, frame_O=f_o, width=num("width"),
+                    height=num("height"), depth=num("depth"), fill=fill,
+                    density=num("density", 1000.0), damping=num("damping", 0.0))
+
+
+def rigid_liquid_model(ut: UrdfTank) -> pin.Model:
+    """ut.model with the still liquid appended as a rigid box (b x E x h, centroid h/2 above
+    T's origin) to the tank's joint (``appendBodyToJoint``)."""
+    model = pin.Model(ut.model)
+    frame = model.frames[ut.frame_T]
+    b, e_, h, m = ut.width, ut.depth, ut.fill, ut.mass
+    box = pin.Inertia(m, np.array([0.0, 0.0, 0.5 * h]),
+                      m / 12.0 * np.diag([e_**2 + h**2, b**2 + h**2, b**2 + e_**2]))
+    model.appendBodyToJoint(frame.parentJoint, box, frame.placement)
+    return model
+
+
+def mass_matrix(model: pin.Model, q) -> np.ndarray:
+    """M(q) by ``pin.crba`` (upper triangle mirrored)."""
+    m = np.array(pin.crba(model, model.createData(), np.asarray(q, float)))
+    return np.triu(m) + np.triu(m, 1).T
+
+
+def gravity_torque(model: pin.Model, q) -> np.ndarray:
+    """The generalized gravity g(q) = dV/dq (``pin.computeGeneralizedGravity``)."""
+    return np.array(pin.computeGeneralizedGravity(model, model.createData(),
+                                                  np.asarray(q, float)))
+
+
+def gravity_hessian(model: pin.Model, q, step: float = 1e-6) -> np.ndarray:
+    """The Hessian of the potential energy, d g / dq, by central differences of g(q) (q and v
+    alike: revolute and prismatic joints), symmetrised. Truncation error ~ step^2 |g'''|."""
+    q = np.asarray(q, float)
+    n = q.size
+    hess = np.zeros((n, n))
+    for i in range(n):
+        dq = np.zeros(n)
+        dq[i] = step
+        hess[:, i] = (gravity_torque(model, q + dq) - gravity_torque(model, q - dq)) / (2 * step)
+    return 0.5 * (hess + hess.T)
+
+
+def frame_jacobian(model: pin.Model, frame: int, q, ref=pin.LOCAL) -> np.ndarray:
+    """The frame's 6 x n Jacobian (linear rows first) in ``ref``."""
+    q = np.asarray(q, float)
+    return np.array(pin.computeFrameJacobian(model, model.createData(), q, frame, ref)
+                    ).reshape(6, model.nv)
+
+
+def height_hessian(model: pin.Model, frame: int, q, step: float = 1e-6) -> np.ndarray:
+    """The Hessian of the frame origin's world height, by central differences of the z row of
+    its LOCAL_WORLD_ALIGNED Jacobian (the analytic gradient), symmetrised."""
+    q = np.asarray(q, float)
+    n = q.size
+    hess = np.zeros((n, n))
+    for i in range(n):
+        dq = np.zeros(n)
+        dq[i] = step
+        up = frame_jacobian(model, frame, q + dq, pin.LOCAL_WORLD_ALIGNED)[2]
+        down = frame_jacobian(model, frame, q - dq, pin.LOCAL_WORLD_ALIGNED)[2]
+        hess[:, i] = (up - down) / (2 * step)
+    return 0.5 * (hess + hess.T)
+
+
+def urdf_structure(ut: UrdfTank, q0, K=None, C=None, step: float = 1e-6) -> LinearStructure:
+    """The structure of ``ut`` linearised about q0, from Pinocchio only; coordinates q - q0.
+
+    q0 must be an equilibrium with the still liquid (e.g. held there by a constant torque,
+    ``gravity_torque(rigid_liquid_model(ut), q0)``), with T upright (its z axis vertical):
+    the Lagrangian of the module docstring assumes it. Then
+
+    - M = crba(q0) of the structure alone (the walls included, the liquid not: ``couple``
+      adds it);
+    - K = K (the joints' own springs, e.g. a servo's Kp) + the Hessian of the structure's
+      potential energy (``gravity_hessian``: central differences of
+      computeGeneralizedGravity); the liquid's weight is added by ``couple`` through Hy,
+      beta and the out-of-plane roll row;
+    - C = C (the joints' dampers);
+    - from the LOCAL Jacobian J of T at q0 (rows v_x, v_y, v_z, w_x, w_y, w_z in T's axes),
+      moved to O = T's origin + h z_T (v_O = v_T + w x h z_T): a = v_x + h w_y, beta = -w_y
+      (the formulas' tilt is counter-clockwise seen along +y: theta = -theta_y),
+      c = v_z; out = (v_y - h w_x, w_x, w_z);
+    - Hy = ``height_hessian`` of O.
+    """
+    model = ut.model
+    q0 = np.asarray(q0, float)
+    n = model.nv
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q0)
+    tilt = data.oMf[ut.frame_T].rotation[:, 2]
+    if np.abs(tilt - [0.0, 0.0, 1.0]).max() > 1e-6:
+        raise ValueError(f"T is not upright at q0 (its z axis is {tilt})")
+    jac = frame_jacobian(model, ut.frame_T, q0, pin.LOCAL)
+    h = ut.fill
+    v_x, v_y, v_z, w_x, w_y, w_z = jac
+    return linear_structure(
+        M=mass_matrix(model, q0),
+        C=np.zeros((n, n)) if C is None else C,
+        K=(np.zeros((n, n)) if K is None else np.asarray(K, float))
+        + gravity_hessian(model, q0, step),
+        a=v_x + h * w_y, beta=-w_y, c=v_z, Hy=height_hessian(model, ut.frame_O, q0, step),
+        names=ut.joint_names, out=np.vstack([v_y - h * w_x, w_x, w_z]))
 
 
 # -------------------------------------------------------------------- frequencies
@@ -605,23 +834,51 @@ def liquid_loads(resp: Response) -> dict[str, np.ndarray]:
     return {"F_x": f_x, "M_O": m_o, "f_x": f_x, "m_y": -m_o + lq.h * f_x}
 
 
+def _run_array(res, name: str) -> np.ndarray:
+    """The run's q, v or qdd (T x n): an attribute of the result, else its ``extra`` dict."""
+    val = getattr(res, name, None)
+    if val is None:
+        val = res.extra[name]
+    return np.asarray(val, float)
+
+
 def forced_wall_elevation(system, res, g: float = G, initial_tilt: float = 0.0):
     """Wall elevations of the linear modal equations (PHYSICS.md 2, as slosh-mass equations
     x_n'' + mu x_n' + omega_n^2 x_n = (g_T - a_O)_x + d_n alpha_y) driven by the run's own
     tank motion: a_O the classical acceleration of O (the still surface's centre), g_T the
     gravity, both in T. Inputs linear between samples (exact for that input).
 
+    ``system``: where the kinematics and the tank come from, one of
+      - a :class:`UrdfTank` (``read_urdf_tank``): the independent path, everything from the
+        URDF file through Pinocchio and ElementTree;
+      - a sloshpin ``System`` (``sloshpin.load``): then this function SHARES with sloshpin
+        ``system.model`` (sloshpin's Pinocchio model of the URDF), ``system.tank_frame`` (the
+        frame T sloshpin placed from the ``<sloshpin:tank>`` element), ``system.tank``
+        (width, fill, depth) and ``system.liquid`` (density, damping). The modal equations,
+        the frame O, the classical acceleration (Pinocchio) and the gravity are its own.
+        tests/test_ur5_linear.py checks those shared parts against ``read_urdf_tank`` for
+        the bundled URDFs (placements of T at random q, parameters).
+    ``res``: the run; its t, q, v and qdd are the motion that drives the equations (they
+    are sloshpin's output by design: this oracle checks the liquid given the tank's motion).
     ``initial_tilt``: the tank's tilt at t = 0 (rad, counter-clockwise about -y as the
     formulas take it) under a surface level in the world; 0 for a surface flat in T.
     Returns (t, elevation at the left and right walls, shape (T, 2)).
     """
-    tank = system.tank
-    model = pin.Model(system.model)
+    if isinstance(system, UrdfTank):
+        model = pin.Model(system.model)
+        o = system.frame_O
+        width, fill, depth = system.width, system.fill, system.depth
+        density, damping = system.density, system.damping
+    else:                                    # a sloshpin System: the shared parts above
+        tank, liquid = system.tank, system.liquid
+        width, fill, depth = tank.width, tank.fill, tank.depth
+        density, damping = liquid.density, liquid.damping
+        model = pin.Model(system.model)
+        f = system.model.frames[system.tank_frame]
+        o = model.addFrame(pin.Frame("O", f.parentJoint, system.tank_frame,
+                                     f.placement * pin.SE3(np.eye(3), np.array([0, 0, fill])),
+                                     pin.FrameType.OP_FRAME), False)
     model.gravity = pin.Motion(np.array([0.0, 0.0, -g]), np.zeros(3))
-    f = system.model.frames[system.tank_frame]
-    o = model.addFrame(pin.Frame("O", f.parentJoint, system.tank_frame,
-                                 f.placement * pin.SE3(np.eye(3), np.array([0, 0, tank.fill])),
-                                 pin.FrameType.OP_FRAME), False)
     data = model.createData()
     # lsim needs equal steps: the run's last sample (at the end time) may be closer
     t = res.t
@@ -629,20 +886,19 @@ def forced_wall_elevation(system, res, g: float = G, initial_tilt: float = 0.0):
         initial=t.size - 1))
     t = t[:m]
     u = np.zeros((m, 2))
-    for k, (q, v, a) in enumerate(zip(res.q[:m], res.v[:m], res.extra["qdd"][:m],
-                                      strict=True)):
+    run_q, run_v, run_a = (_run_array(res, key)[:m] for key in ("q", "v", "qdd"))
+    for k, (q, v, a) in enumerate(zip(run_q, run_v, run_a, strict=True)):
         pin.forwardKinematics(model, data, q, v, a)
         pin.updateFramePlacements(model, data)
         acc = pin.getFrameClassicalAcceleration(model, data, o, pin.LOCAL)
         g_t = data.oMf[o].rotation.T @ np.array([0.0, 0.0, -g])
         u[k] = g_t[0] - acc.linear[0], acc.angular[1]
-    lq = equivalent_model(tank.width, tank.fill, tank.depth, system.liquid.density, g,
-                          n_modes=20)
-    mu, n = lq.mu(system.liquid.damping), lq.n_modes
+    lq = equivalent_model(width, fill, depth, density, g, n_modes=20)
+    mu, n = lq.mu(damping), lq.n_modes
     a_mat = np.block([[np.zeros((n, n)), np.eye(n)],
                       [-np.diag(lq.omega ** 2), -mu * np.eye(n)]])
     b_mat = np.vstack([np.zeros((n, 2)), np.column_stack([np.ones(n), lq.d_n])])
-    walls = np.sin(np.outer(lq.kappa, [-0.5 * tank.width, 0.5 * tank.width])) / lq.c_n[:, None]
+    walls = np.sin(np.outer(lq.kappa, [-0.5 * width, 0.5 * width])) / lq.c_n[:, None]
     c_mat = np.hstack([walls.T, np.zeros((2, n))])
     x0 = np.concatenate([-g * initial_tilt / lq.omega ** 2, np.zeros(n)])   # level start
     _, y, _ = scipy.signal.lsim((a_mat, b_mat, c_mat, np.zeros((2, 2))), u, t, X0=x0)

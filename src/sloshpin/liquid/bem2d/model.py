@@ -95,48 +95,52 @@ class Discretisation:
 class PlaneKinematics:
     """The in-plane part of T's motion, in T: what the BEM sees.
 
+    The section is solved in a planar frame moving with (u_x, u_z, omega_y). T's motion out
+    of its plane reaches the section as two body forces that this frame does not show: the
+    part of T's in-plane acceleration that comes from turning the out-of-plane velocity,
+    extra = (-omega_z u_y, omega_x u_y) (the in-plane part of Omega x U beyond omega_y's),
+    and the centrifugal force of the rotation about x and z, the gradient of
+    (1/2) (omega_z x - omega_x z)^2. (The Euler and Coriolis forces of that rotation have no
+    in-plane component on the section y = 0.) Both vanish for a motion in the plane.
+
     Attributes:
         velocity: (u_x, u_z) of T's origin, m/s.
         omega: angular velocity about y, rad/s.
         gravity: (g_x, g_z), the in-plane part of gravity in T, m/s^2.
         height: world height of T's origin, m (potential energy only).
+        extra: (extra_x, extra_z), m/s^2, as above.
+        spin: (omega_x, omega_z), rad/s.
     """
 
     velocity: np.ndarray
     omega: float
     gravity: np.ndarray
     height: float = 0.0
+    extra: tuple[float, float] = (0.0, 0.0)
+    spin: tuple[float, float] = (0.0, 0.0)
 
     @classmethod
     def of(cls, kin: TankKinematics) -> PlaneKinematics:
+        (wx, _, wz), uy = kin.omega, kin.velocity[1]
         return cls(velocity=kin.velocity[[0, 2]], omega=float(kin.omega[1]),
-                   gravity=kin.gravity[[0, 2]], height=kin.height)
+                   gravity=kin.gravity[[0, 2]], height=kin.height,
+                   extra=(float(-wz * uy), float(wx * uy)), spin=(float(wx), float(wz)))
 
 
 @dataclass
-class PlaneEvaluation:
-    """One evaluation of the in-plane problem.
+class PlaneEvaluation(Evaluation):
+    """One evaluation of the in-plane problem: :class:`~sloshpin.liquid.base.Evaluation`
+    with w0 (3,) and h (3, 3) for (f_x, f_z, m_y) in T against (a_x, a_z, alpha_y) (the
+    classical acceleration of T's origin in T, m/s^2, and the angular acceleration, rad/s^2),
+    rates d/dt [xi, Phi] of shape (2 (N + 1),), and optionally:
 
     Attributes:
-        rates: d/dt of the state [xi, Phi], shape (2 (N + 1),).
-        w0, h: in-plane wrench of the liquid on the tank, (f_x, f_z, m_y) in T (N, N, N m),
-            is w0 + h @ [a_x, a_z, alpha_y] (classical acceleration of T's origin in T,
-            m/s^2, and angular acceleration, rad/s^2). None unless the wrench was asked for.
-        kinetic, potential: liquid energy, J (PHYSICS.md section 6; potential relative to
-            the still liquid in the tank at the world origin).
-        volume: liquid area times depth, m^3.
         fields: with ``fields=True``: ``points`` (M, 2) the boundary points (x, z) in T,
             ``phi`` (M,) the potential there, ``psi`` (M, 4) the columns of
             psi = dPhi/dt at fixed tank coordinates = psi[:, 0] + psi[:, 1:] @ (a_x, a_z,
             alpha_y) (m^2/s^2).
     """
 
-    rates: np.ndarray
-    w0: np.ndarray | None = None
-    h: np.ndarray | None = None
-    kinetic: float = math.nan
-    potential: float = math.nan
-    volume: float = math.nan
     fields: dict | None = None
 
 
@@ -327,7 +331,9 @@ class Bem2dLiquid(LiquidModel):
             oop = np.array([1, 3, 5])
             bias = np.concatenate([np.cross(kin.omega, kin.velocity) + kin.gravity,
                                    np.zeros(3)])
-            w0[IN_PLANE] = ev.w0 + i6[np.ix_(IN_PLANE, oop)] @ bias[oop]
+            # the BEM's w0 + h a' is for the planar frame's acceleration a' = a - extra
+            extra = np.array([plane.extra[0], plane.extra[1], 0.0])
+            w0[IN_PLANE] = ev.w0 - ev.h @ extra + i6[np.ix_(IN_PLANE, oop)] @ bias[oop]
             h6[np.ix_(IN_PLANE, IN_PLANE)] = ev.h
             out.w0, out.h = w0, h6
         return out
@@ -397,8 +403,12 @@ class Bem2dLiquid(LiquidModel):
             big_l = big_l - om * self._rotation_potential(infl, slot_xy, xi)
         # gravity's potential per unit mass, relative to the still surface's centre (a
         # Bernoulli constant): -f.r with f the in-plane gravity in T
-        gpot = -(kin.gravity[0] * point_xy[:, 0]
-                 + kin.gravity[1] * (point_xy[:, 1] - self.tank.fill))
+        fx, fz = kin.gravity[0] - kin.extra[0], kin.gravity[1] - kin.extra[1]
+        gpot = -(fx * point_xy[:, 0] + fz * (point_xy[:, 1] - self.tank.fill))
+        if kin.spin != (0.0, 0.0):
+            sx, sz = kin.spin
+            gpot = gpot - 0.5 * ((sz * point_xy[:, 0] - sx * point_xy[:, 1]) ** 2
+                                 - (sx * self.tank.fill) ** 2)
 
         xi_t = vr - ur * xi_x
         xi_t -= (self.weights @ xi_t) / self.weights.sum()  # constant volume (eq. 40)
