@@ -100,11 +100,13 @@ def vector(key: str, value: Any, size: int | Sequence[int] | None = None, *,
     count = " or ".join(str(s) for s in sizes)
     desc = f"a list of {count + ' ' if count else ''}finite numbers" + (
         f" >= {lo:g}" if lo is not None else "") + (f" ({what})" if what else "")
-    if isinstance(value, (str, bytes, dict)) or not isinstance(
-            value, (Sequence, np.ndarray)) or not all(is_number(x) for x in value):
+    if isinstance(value, (str, bytes, dict)) or not isinstance(value, (Sequence, np.ndarray)):
         raise InputError(f"{key} must be {desc}, got {value!r}")
+    for i, x in enumerate(value):
+        if not is_number(x) or not math.isfinite(_float(x)) or (lo is not None and x < lo):
+            raise InputError(f"{key}[{i}] must be a finite number" + (
+                f" >= {lo:g}" if lo is not None else "") + f" ({desc}), got {x!r}")
     v = np.array([_float(x) for x in value], float)
-    if (sizes and v.size not in sizes) or not np.all(np.isfinite(v)) or (
-            lo is not None and np.any(v < lo)):
-        raise InputError(f"{key} must be {desc}, got {value!r}")
+    if sizes and v.size not in sizes:
+        raise InputError(f"{key} must be {desc}, got {len(v)} values: {value!r}")
     return v

@@ -61,6 +61,10 @@ def _steps(sim: Simulation, liquid: LiquidModel, output: Output,
                          f"simulation.duration or give a longer simulation.dt")
     n_steps = max(1, math.ceil(count - 1e-9))
     dt = sim.duration / n_steps
+    if output.sample_interval is not None and output.sample_interval > sim.duration:
+        raise InputError(f"output.sample_interval = {output.sample_interval:g} s must be <= "
+                         f"simulation.duration = {sim.duration:g} s (there would be no sample "
+                         f"but the first and the last)")
     return dt, n_steps, sample_every(output, dt, n_steps)
 
 
@@ -186,8 +190,8 @@ def check_motion(motion: Motion, sim: Simulation) -> None:
             raise InputError(
                 f"motion: at t = {t:.4f} s the tank accelerates downwards faster than gravity "
                 f"(the effective gravity in the tank, {np.round(g_eff, 3).tolist()} m/s^2, "
-                f"points away from the bottom), so the liquid would leave the bottom; keep "
-                f"the vertical acceleration (heave: amplitude * (2 pi / period)^2) below "
+                f"points away from the bottom), so the liquid would leave the bottom: the "
+                f"vertical acceleration (heave: amplitude * (2 pi / period)^2) must stay below "
                 f"simulation.gravity = {sim.gravity:g} m/s^2")
 
 
@@ -196,15 +200,15 @@ def check_forcing(motion: Motion, sim: Simulation, dt: float, liquid: LiquidMode
     shortest_wave = math.pi * liquid.stable_step()  # 2 pi / omega_max
     if motion.shortest_period < shortest_wave:
         raise InputError(
-            f"motion.period = {motion.shortest_period:g} s is shorter than the period of the "
-            f"shortest wave the liquid's mesh carries ({shortest_wave:.3g} s at "
-            f"simulation.elements = {sim.elements}): the model cannot resolve the forcing")
+            f"motion.period = {motion.shortest_period:g} s: the period must be at least that "
+            f"of the shortest wave the liquid's mesh carries, {shortest_wave:.3g} s at "
+            f"simulation.elements = {sim.elements} (more elements carry shorter waves)")
     if motion.shortest_period < MIN_STEPS_PER_FORCING * dt:
         raise InputError(
             f"motion.period = {motion.shortest_period:g} s is shorter than "
             f"{MIN_STEPS_PER_FORCING} time steps (simulation.dt = {dt:g} s): the step cannot "
-            f"resolve the forcing; give simulation.dt <= "
-            f"{motion.shortest_period / STEPS_PER_PERIOD:.3g} s or a longer period")
+            f"resolve the forcing; simulation.dt must be <= "
+            f"{motion.shortest_period / MIN_STEPS_PER_FORCING:.3g} s (or the period longer)")
 
 
 # ---------------------------------------------------------------------------- coupled

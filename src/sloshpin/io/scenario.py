@@ -211,8 +211,8 @@ def _build_coupled(doc: dict, tables: dict, path: Path) -> Scenario:
                          "tank's motion is computed, not prescribed")
     st = tables["structure"]
     if "liquid" in st:
-        raise InputError("structure.liquid is no longer a key: the liquid's model is "
-                         "[liquid] model = \"bem2d\" | \"frozen\" | \"none\"")
+        raise InputError("structure.liquid is not allowed: the liquid's model is now "
+                         "[liquid] model, one of 'bem2d', 'frozen', 'none'")
     _check_keys(st, [d.name for d in TABLES["structure"]], "structure")
     urdf = Path(_string(st, "structure", "urdf")).expanduser()
     if not urdf.is_absolute():

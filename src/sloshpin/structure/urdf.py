@@ -147,13 +147,14 @@ def _floats(where: str, key: str, text: str | None, n: int, default=None):
 def _stderr_to(sink: io.BytesIO):
     """Collect what C++ code (urdfdom) prints on file descriptor 2, instead of letting it
     reach the terminal: the error message then says it, once."""
+    fd = 2  # C++ writes to the process's descriptor 2, whatever sys.stderr is
+    with contextlib.suppress(AttributeError, OSError, ValueError):
+        sys.stderr.flush()
     try:
-        fd = sys.stderr.fileno()
-    except (AttributeError, OSError, ValueError):  # no real stderr (an IDE, a test capture)
+        saved = os.dup(fd)
+    except OSError:  # no descriptor 2 at all
         yield sink
         return
-    sys.stderr.flush()
-    saved = os.dup(fd)
     with tempfile.TemporaryFile() as tmp:
         os.dup2(tmp.fileno(), fd)
         try:

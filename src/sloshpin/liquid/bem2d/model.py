@@ -75,9 +75,9 @@ class Discretisation:
         ratio = tank.fill / tank.width
         if not MIN_ASPECT <= ratio <= MAX_ASPECT:
             raise InputError(
-                f"tank.fill / tank.width = {ratio:.3g} is outside the range the 2D BEM "
-                f"represents, [{MIN_ASPECT:g}, {MAX_ASPECT:g}] (tank.fill = {tank.fill:g} m, "
-                f"tank.width = {tank.width:g} m)")
+                f"tank.fill / tank.width = {ratio:.3g} must be in [{MIN_ASPECT:g}, "
+                f"{MAX_ASPECT:g}], the range the 2D BEM represents (tank.fill = "
+                f"{tank.fill:g} m, tank.width = {tank.width:g} m)")
         if self.wall_elements is not None:
             return self.wall_elements
         n = self.elements
