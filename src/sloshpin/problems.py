@@ -20,18 +20,6 @@ from .motion import Motion
 from .structure.kinematics import tank_pose
 
 
-def effective_gravity_check(t: float, kin: TankKinematics, acceleration: np.ndarray) -> None:
-    """Breakdown when gravity minus T's acceleration points up in T: the liquid would leave
-    the bottom (the tank is upside down, or falls faster than g)."""
-    g_eff = kin.gravity - acceleration[:3]
-    if g_eff[2] >= 0.0:
-        raise Breakdown(t, f"the effective gravity in the tank (gravity minus the tank's "
-                           f"acceleration, {np.round(g_eff, 3).tolist()} m/s^2 in T) points "
-                           f"away from the bottom: the tank is upside down or accelerates "
-                           f"downwards faster than gravity, and the liquid would leave the "
-                           f"bottom")
-
-
 class PrescribedProblem:
     """The liquid in a tank moving as ``motion``."""
 
@@ -105,7 +93,7 @@ class CoupledProblem:
     def sample(self, t: float, y: np.ndarray) -> tuple[dict, np.ndarray]:
         q, dq, v, yl = self._split(y)
         st = self.cm.evaluate(t, q, v, yl, energy=True)
-        effective_gravity_check(t, st.frame.kinematics, st.acceleration)
+        self.cm.liquid.check_motion(t, st.frame.kinematics, st.acceleration)
         xi = self.cm.liquid.surface(yl)
         return {"surface_elevation": xi, "probe_elevation": self.probes @ xi,
                 "wrench": st.wrench,

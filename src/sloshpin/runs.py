@@ -18,7 +18,7 @@ from threadpoolctl import threadpool_limits
 from . import checks
 from .control import Controller
 from .coupling import CoupledModel
-from .errors import InputError
+from .errors import Breakdown, InputError
 from .integrate import Outcome, Samples, integrate
 from .liquid import LiquidModel, make_liquid
 from .motion import Motion, Still
@@ -158,8 +158,8 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
     sim = simulation or Simulation()
     output = output or Output()
     output.check_probes(tank.width)
-    check_motion(motion, sim)
     model = make_liquid(tank, liquid, sim)
+    check_motion(motion, sim, model)
     check_forcing(motion, sim, time_step(sim, model, motion), model)
     dt, n_steps, every = _steps(sim, model, output, motion)
     check_forcing(motion, sim, dt, model)
@@ -172,8 +172,9 @@ def run_prescribed(tank: Tank, liquid: Liquid, motion: Motion | None = None,
                    {"motion": repr(motion), "initial": asdict(initial)})
 
 
-def check_motion(motion: Motion, sim: Simulation) -> None:
-    """The motion covers the run, and never pulls the tank down faster than gravity."""
+def check_motion(motion: Motion, sim: Simulation, liquid: LiquidModel) -> None:
+    """The motion covers the run, and keeps the liquid in the model's range (for a free
+    surface: it never pulls the tank down faster than gravity)."""
     if motion.start_time > 1e-12:
         raise InputError(f"the motion table starts at t = {motion.start_time:g} s: it must "
                          f"start at t <= 0")
@@ -185,14 +186,16 @@ def check_motion(motion: Motion, sim: Simulation) -> None:
     n = int(min(200_000, max(200, 40 * sim.duration / period)))
     for t in np.linspace(0.0, sim.duration, n):
         kin, acc, _ = motion.tank_state(float(t), sim.gravity)
-        g_eff = kin.gravity - acc[:3]
-        if g_eff[2] >= 0.0:
+        try:
+            liquid.check_motion(float(t), kin, acc)
+        except Breakdown:
+            g_eff = kin.gravity - acc[:3]
             raise InputError(
                 f"motion: at t = {t:.4f} s the tank accelerates downwards faster than gravity "
                 f"(the effective gravity in the tank, {np.round(g_eff, 3).tolist()} m/s^2, "
                 f"points away from the bottom), so the liquid would leave the bottom: the "
                 f"vertical acceleration (heave: amplitude * (2 pi / period)^2) must stay below "
-                f"simulation.gravity = {sim.gravity:g} m/s^2")
+                f"simulation.gravity = {sim.gravity:g} m/s^2") from None
 
 
 def check_forcing(motion: Motion, sim: Simulation, dt: float, liquid: LiquidModel) -> None:

@@ -163,6 +163,12 @@ class LiquidModel(abc.ABC):
         """The liquid's mass, kg."""
         return self.liquid.mass(self.tank)
 
+    def check_motion(self, t: float, kin: TankKinematics, acceleration: np.ndarray) -> None:
+        """Raise :class:`~sloshpin.errors.Breakdown` if the tank's motion (its classical
+        acceleration (6,) in T) takes the liquid out of the model's range (none by default:
+        a rigid or absent liquid goes anywhere)."""
+        return None
+
     def first_period(self) -> float:
         """The first linear sloshing period T_1, s."""
         return 2.0 * math.pi / self.tank.natural_frequency(1, self.gravity)

@@ -169,28 +169,51 @@ def _wrench(result: Result, show: bool) -> Figure:
     return fig
 
 
+def _coordinates(result: Result, q: np.ndarray) -> tuple[list[str], np.ndarray]:
+    """Columns of q to draw: a continuous joint's (cos, sin) as its (unwrapped) angle."""
+    names = _names(result)
+    out_names, cols, i = [], [], 0
+    while i < len(names):
+        if names[i].endswith(".cos") and i + 1 < len(names) and names[i + 1].endswith(".sin"):
+            out_names.append(names[i][:-4])
+            cols.append(np.unwrap(np.arctan2(q[:, i + 1], q[:, i])))
+            i += 2
+        else:
+            out_names.append(names[i])
+            cols.append(q[:, i])
+            i += 1
+    return out_names, np.array(cols).T.reshape(len(q), len(cols))
+
+
 def _joints(result: Result, show: bool) -> Figure:
     """(e) joint positions and velocities of a coupled run."""
     fig, (ax_q, ax_v) = _figure(show, rows=2, height=6.0)
-    names = _names(result)
+    names, q = _coordinates(result, result.q)
     for i, name in enumerate(names):
-        ax_q.plot(result.t, result.q[:, i], label=name)
+        ax_q.plot(result.t, q[:, i], label=name)
+    dofs = (list(result.structure.dof_names) if result.structure is not None
+            else [f"v{i}" for i in range(result.v.shape[1])])
+    for i, name in enumerate(dofs):
         ax_v.plot(result.t, result.v[:, i], label=name)
     ax_q.set(ylabel="q (m or rad)", title="Joint positions and velocities")
     ax_v.set(xlabel=_time_label(result), ylabel="v (m/s or rad/s)")
     ax_q.legend(loc="best", fontsize="small")
+    if len(dofs) != len(names):
+        ax_v.legend(loc="best", fontsize="small")
     return fig
 
 
 def _tracking(result: Result, show: bool) -> Figure:
     """(f) joint positions against their reference, and the tracking error q - q_ref."""
     fig, (ax_q, ax_e) = _figure(show, rows=2, height=6.0)
-    names = _names(result)
-    q, q_ref = result.q, result.q_ref
+    names, q = _coordinates(result, result.q)
+    _, q_ref = _coordinates(result, result.q_ref)
     for i, name in enumerate(names):
         line, = ax_q.plot(result.t, q[:, i], label=name)
         ax_q.plot(result.t, q_ref[:, i], color=line.get_color(), ls="--", lw=1.0)
-        ax_e.plot(result.t, 1e3 * (q[:, i] - q_ref[:, i]), color=line.get_color())
+        err = np.angle(np.exp(1j * (q[:, i] - q_ref[:, i]))) if names[i] not in _names(
+            result) else q[:, i] - q_ref[:, i]  # a continuous joint's error wraps
+        ax_e.plot(result.t, 1e3 * err, color=line.get_color())
     ax_q.set(ylabel="q (m or rad)",
              title="Joints (solid) and their reference (dashed); tracking error below")
     ax_e.set(xlabel=_time_label(result), ylabel="q - q_ref (mm or mrad)")

@@ -577,6 +577,17 @@ class Bem2dLiquid(LiquidModel):
                                f"{where[i]:.4f} m from the left wall: the wave is breaking or "
                                f"overturning, which a single-valued surface cannot represent")
 
+    def check_motion(self, t: float, kin: TankKinematics, acceleration: np.ndarray) -> None:
+        """Breakdown when gravity minus T's acceleration points up in T: the liquid would
+        leave the bottom (the tank turned over, or falls faster than g)."""
+        g_eff = kin.gravity - acceleration[:3]
+        if g_eff[2] >= 0.0:
+            raise Breakdown(t, f"the effective gravity in the tank (gravity minus the tank's "
+                               f"acceleration, {np.round(g_eff, 3).tolist()} m/s^2 in T) "
+                               f"points away from the bottom: the tank turned over or "
+                               f"accelerates downwards faster than gravity, and the liquid "
+                               f"would leave the bottom")
+
     def report(self, t: np.ndarray, surface: np.ndarray, max_slope: float) -> Report:
         """The steepest sampled slope, with a warning where smoothing shapes the result."""
         if surface.size == 0:
