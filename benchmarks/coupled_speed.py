@@ -22,7 +22,8 @@ from threadpoolctl import threadpool_limits
 import sloshpin as sp
 from sloshpin.coupling import CoupledModel
 from sloshpin.demos import demo_path
-from sloshpin.liquid.model import Discretisation, PotentialFlowLiquid
+from sloshpin.liquid import Bem2dLiquid, Discretisation, TankKinematics
+from sloshpin.liquid.bem2d import PlaneKinematics
 
 
 def stage_split(sc: sp.Scenario) -> tuple[float, float, float, float, int]:
@@ -30,28 +31,28 @@ def stage_split(sc: sp.Scenario) -> tuple[float, float, float, float, int]:
     start, and the BEM's matrix size m; the LU is of a dense m x m matrix."""
     st = sc.structure
     system = st.system
-    liq = PotentialFlowLiquid(system.tank, system.liquid, sc.simulation.gravity,
-                              Discretisation(elements=sc.simulation.elements))
-    cm = CoupledModel(system, liq, "bem", st.controller, sc.simulation.gravity)
+    g = sc.simulation.gravity
+    liq = Bem2dLiquid(system.tank, system.liquid, g,
+                      Discretisation(elements=sc.simulation.elements))
+    cm = CoupledModel(system, liq, st.controller, g)
     q0, v0 = np.asarray(st.q0), np.asarray(st.v0) + 0.1
     yl = liq.initial_state(liq.initial_surface("mode", 0.1 * system.tank.fill),
-                           sp.Kinematics(np.zeros(2), 0.0, np.array([0.0, 1.0])))
-    y = np.concatenate([q0, v0, yl])
-    kin = sp.Kinematics(np.array([0.1, 0.0]), 0.2, np.array([0.0, 1.0]))
-    model, data, fid = system.model, system.data, system.tank_frame
+                           PlaneKinematics(np.zeros(2), 0.0, np.array([0.0, -g])))
+    kin = TankKinematics(np.array([0.1, 0.0, 0.0]), np.array([0.0, 0.2, 0.0]),
+                         np.array([0.0, 0.0, -g]))
+    model, data, fid = cm.model, cm.data, cm.frame
 
-    def pinocchio_calls():
+    def pinocchio_calls():  # what one coupled stage asks of Pinocchio
         pin.computeFrameJacobian(model, data, q0, fid, pin.LOCAL)
         pin.forwardKinematics(model, data, q0, v0, np.zeros(model.nv))
         pin.updateFramePlacement(model, data, fid)
         pin.getFrameVelocity(model, data, fid, pin.LOCAL)
-        pin.getFrameAcceleration(model, data, fid, pin.LOCAL)
         pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL)
         pin.crba(model, data, q0)
         pin.nonLinearEffects(model, data, q0, v0)
 
     with threadpool_limits(limits=1, user_api="blas"):
-        t_stage = best_time(lambda: cm.evaluate(0.0, y))
+        t_stage = best_time(lambda: cm.evaluate(0.0, q0, v0, yl))
         t_liquid = best_time(lambda: liq.evaluate(yl, kin, wrench=True, energy=False))
         t_pin = best_time(pinocchio_calls)
         m = liq.mesh.topology.n_points

@@ -19,7 +19,7 @@ from scipy.linalg import lu_factor
 from threadpoolctl import threadpool_limits
 
 import sloshpin as sp
-from sloshpin.liquid.bem import MixedProblem, assemble
+from sloshpin.liquid.bem2d.bem import MixedProblem, assemble
 
 
 def best_time(fn, repeat: int = 200) -> float:
@@ -49,11 +49,10 @@ def main():
     res = sp.run_prescribed(tank, liquid, motion, sp.Initial(), sim, out, progress=False)
     rtf = res.summary["real_time_factor"]
 
-    model = sp.PotentialFlowLiquid(tank, liquid, 9.8, sp.Discretisation(elements=args.elements))
+    model = sp.Bem2dLiquid(tank, liquid, 9.8, sp.Discretisation(elements=args.elements))
     n = res.surface_elevation.shape[1]
     y = np.concatenate([res.surface_elevation[-1], np.zeros(n)])
-    pose, vel, _ = motion.kinematics(1.0)
-    kin = sp.Kinematics.from_pose(pose, vel)
+    kin = motion.tank_state(1.0, 9.8)[0]
     m = model.mesh
     slot_xy = m.slot_coordinates(y[:n])
     point_xy = m.point_coordinates(slot_xy)

@@ -1,4 +1,4 @@
-"""The BEM alone (sloshpin.liquid.bem + mesh), against exact harmonic functions.
+"""The BEM alone (sloshpin.liquid.bem2d.bem + mesh), against exact harmonic functions.
 
 The liquid polygon is the tank section with a wavy free surface
 xi = h + a cos(pi (x + b/2)/b) + 0.3 a sin(2 pi x / b), b = 1, h = 0.5, a = 0.05; the surface
@@ -52,8 +52,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from sloshpin.liquid.bem import MixedProblem, assemble
-from sloshpin.liquid.mesh import TankMesh
+from sloshpin.liquid.bem2d.bem import MixedProblem, assemble
+from sloshpin.liquid.bem2d.mesh import TankMesh
 
 B, H, AMP = 1.0, 0.5, 0.05
 K_WAVE = 1.5 * math.pi / B

@@ -11,7 +11,8 @@ What is checked, and against what:
 - the sloshing itself: for a small version of the same carry, the wall elevations follow the
   linear modal equations driven by the run's own tank motion (tests/coupled_theory.py);
 - the Panda's carry turns about the base, a 3D motion: its planar_motion_error is reported,
-  warned about, and does not depend on whether the liquid sloshes or is frozen.
+  warned about for the 2D liquid, and does not depend on whether the liquid sloshes or is
+  frozen.
 """
 
 from __future__ import annotations
@@ -33,7 +34,9 @@ G = 9.81
 
 def _demo(name: str, mode: str, **simulation):
     sc = sloshpin.load_scenario(demo_path(name))
-    sc.structure = replace(sc.structure, mode=mode)
+    system = sc.structure.system.with_overrides(liquid={"model": mode})
+    sc.structure = replace(sc.structure, system=system)
+    sc.liquid = system.liquid
     if simulation:
         sc.simulation = replace(sc.simulation, **simulation)
     res = sloshpin.run(sc, progress=False)
@@ -44,7 +47,7 @@ def _demo(name: str, mode: str, **simulation):
 @pytest.fixture(scope="module")
 def ur5_carry():
     """The demo as shipped (3.5 s: 1.5 s of motion, 2 s of rest), sloshing and frozen."""
-    sc, bem = _demo("ur5-carry", "bem")
+    sc, bem = _demo("ur5-carry", "bem2d")
     _, frozen = _demo("ur5-carry", "frozen")
     return sc, bem, frozen
 
@@ -108,7 +111,8 @@ def test_small_ur5_carry_follows_linear_theory(ur5_carry):
                   for w in ctl.reference.waypoints)
     controller = ComputedTorque(ctl.kp, ctl.kd, reference=MinimumJerk(q0, small),
                                 model=ctl.model)
-    res = sloshpin.run_coupled(st.system, q0, None, "bem", controller, sc.initial,
+    assert st.system.liquid.model == "bem2d"
+    res = sloshpin.run_coupled(st.system, q0, None, controller, sc.initial,
                                sc.simulation, sc.output, progress=False)
     assert res.status == "completed", res.message
     t, linear = ct.forced_wall_elevation(st.system, res, G)
@@ -122,10 +126,11 @@ def test_small_ur5_carry_follows_linear_theory(ur5_carry):
 
 def test_panda_carry_reports_its_out_of_plane_motion():
     _, frozen = _demo("panda-carry", "frozen")
-    _, bem = _demo("panda-carry", "bem", duration=1.5)
+    _, bem = _demo("panda-carry", "bem2d", duration=1.5)
     err = frozen.summary["planar_motion_error"]
     assert 0.2 < err < 0.5                                        # measured 0.30
-    assert any("left its x-z plane" in w for w in frozen.summary["warnings"])
+    # the warning is the 2D liquid's: a frozen liquid moves as a rigid body in 3D anyway
+    assert not any("left its x-z plane" in w for w in frozen.summary["warnings"])
     # the out-of-plane part is carried rigidly: a side force fy appears
     assert np.abs(frozen.wrench[:, 1]).max() > 0.5
     # the motion is the controller's, not the liquid's: sloshing hardly changes the report
@@ -133,3 +138,4 @@ def test_panda_carry_reports_its_out_of_plane_motion():
     _, frozen_short = _demo("panda-carry", "frozen", duration=1.5)
     assert bem_err == pytest.approx(frozen_short.summary["planar_motion_error"], rel=0.05)
     assert bem.summary["tracking"]["max_joint_error"] < 3e-3
+    assert any("left its x-z plane" in w for w in bem.summary["warnings"])

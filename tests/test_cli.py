@@ -5,14 +5,15 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import time
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from sloshpin import Liquid, Simulation, Tank, __version__, run, run_prescribed, sway
+import sloshpin.io.scenario as scenario_io
+import sloshpin.runs as runs
+from sloshpin import Liquid, Simulation, Tank, __version__, run_prescribed, sway
 from sloshpin.cli import main
 
 TINY = """
@@ -60,13 +61,23 @@ def test_run_writes_results_summary_and_plots(tmp_path):
     assert str(out) in last
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "completed" and summary["gravity"] == 9.81
-    assert summary["tank"]["fill"] == 0.5 and summary["motion"]["type"] == "sway"
-    assert summary["output"]["probes"] == [0.05, 0.95]
-    assert summary["source"] == str(tmp_path / "tiny.toml")
+    assert summary["breakdown"] is None and summary["structure"] is None
+    assert summary["tank"]["fill"] == 0.5 and summary["liquid"]["model"] == "bem2d"
+    assert summary["elements"]["surface"] == 12 and summary["rayleigh_mu"] > 0.0
+    assert "parameters" not in summary
+    sc = summary["scenario"]
+    assert sc["motion"]["type"] == "sway" and sc["output"]["probes"] == [0.05, 0.95]
+    assert sc["source"] == str(tmp_path / "tiny.toml")
+    assert summary["settings"]["simulation"]["elements"] == 12
     with np.load(out / "result.npz") as z:
         assert z["t"][-1] == pytest.approx(0.3)
         assert z["probe_elevation"].shape == (z["t"].size, 2)
         assert z["wrench"].shape == (z["t"].size, 6)
+        assert z["tank_pose"].shape == (z["t"].size, 7)
+        columns = json.loads(str(z["columns"]))
+    assert columns["wrench"]["columns"] == ["fx", "fy", "fz", "mx", "my", "mz"]
+    assert columns["tank_pose"]["columns"] == ["x", "y", "z", "qx", "qy", "qz", "qw"]
+    assert columns["probe_elevation"]["units"] == ["m", "m"]
 
 
 def test_quiet_and_no_plots(tmp_path, capsys):
@@ -89,7 +100,7 @@ def test_bad_input_exits_2_with_the_key_and_no_traceback(tmp_path):
     assert p.returncode == 2
     assert "Traceback" not in p.stderr
     assert p.stderr.startswith(f"sloshpin: error: {bad}: tank.fill must be in (0, "
-                               f"tank.height = 1.0) m, got 1.2")
+                               f"tank.height = 1) m, got 1.2")
     assert not (tmp_path / "o" / "result.npz").exists()
 
 
@@ -97,7 +108,7 @@ def test_bad_input_exits_2_with_the_key_and_no_traceback(tmp_path):
     (lambda s: s.replace("[liquid]", "[fluid]"), "unknown table or top-level key fluid"),
     (lambda s: s.replace('"sway"', '"wobble"'), "motion.type must be one of"),
     (lambda s: s.replace("probes = [0.05, 0.95]", "probes = [2.0]"),
-     "output.probes[0] = 2.0 m is outside the tank"),
+     "output.probes[0] = 2 m is outside the tank"),
     (lambda s: s.replace('type = "sway"\namplitude = 0.01\nperiod = 1.6',
                          'type = "table"\nfile = "missing.csv"'), "cannot read the table"),
     (lambda s: s + "[structure]\nurdf = 'x.urdf'\n", "[motion] and [structure] exclude"),
@@ -137,6 +148,8 @@ def test_breakdown_exits_1_says_when_and_why_and_keeps_the_results(tmp_path):
     assert p.stdout.strip().splitlines()[-1].startswith("breakdown:")
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "breakdown" and "lid" in summary["message"]
+    assert "lid" in summary["breakdown"]["reason"]
+    assert summary["breakdown"]["t"] == pytest.approx(summary["simulated_time"], abs=0.1)
     with np.load(out / "result.npz") as z:
         t = z["t"]
         assert 1 < t.size and 0.0 < t[-1] < 2.0
@@ -159,7 +172,8 @@ def test_demo_list_version_and_help(capsys):
     assert main(["demo", "--list"]) == 0
     out = capsys.readouterr().out
     names = [line.split()[0] for line in out.splitlines()]
-    assert names == ["panda-carry", "pendulum", "pitch", "spring-tank", "sway", "ur5-carry"], out
+    assert names == ["floating", "kinova-carry", "panda-carry", "pendulum", "pitch",
+                     "spring-tank", "sway", "ur5-carry"], out
     assert "Prescribed sway: Fig. 5 of Ortiz" in out and "spring-mounted cart" in out
     for args in (["--version"], ["--help"]):
         with pytest.raises(SystemExit) as e:
@@ -179,32 +193,32 @@ def test_usage_errors_exit_2(tmp_path, capsys):
     assert e.value.code == 2 and "--list" in capsys.readouterr().err
     assert main(["demo", "nosuch", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
-    assert ("unknown demo 'nosuch'; available demos: panda-carry, pendulum, pitch, "
-            "spring-tank, sway, ur5-carry") in err
+    assert ("unknown demo 'nosuch'; available demos: floating, kinova-carry, panda-carry, "
+            "pendulum, pitch, spring-tank, sway, ur5-carry") in err
 
 
-
-def test_progress_bar_on_long_runs_and_quiet_turns_it_off(capsys, monkeypatch, tmp_path):
-    """A run longer than two seconds of wall time shows tqdm's bar on stderr; a shorter one
-    shows none; the CLI asks for the bar on a terminal and not with --quiet."""
+def test_progress_bar_when_asked_for_and_quiet_turns_it_off(capsys, monkeypatch, tmp_path):
+    """The bar shows on stderr when asked for (here without the two-second delay, so the
+    test does not depend on the machine's speed) and not otherwise; the CLI asks for it on
+    a terminal and not with --quiet."""
+    monkeypatch.setattr(runs, "PROGRESS_DELAY", 0.0)
     tank, liquid = Tank(1.0, 1.0, 1.0, 0.5), Liquid(1000.0, 0.05)
     motion = sway(0.01, 1.6)
-    # a slow callback (about 56 steps of 0.05 s) makes the run last ~3 s on any machine
-    run_prescribed(tank, liquid, motion, simulation=Simulation(duration=1.3),
-                            progress=True, callback=lambda t, y: time.sleep(0.05))
-    assert "1.30 s simulated" in capsys.readouterr().err
-    run_prescribed(tank, liquid, motion, simulation=Simulation(duration=0.2),
-                            progress=True)
+    sim = Simulation(duration=0.2, elements=12)
+    run_prescribed(tank, liquid, motion, simulation=sim, progress=True)
+    assert "/0.20 s simulated" in capsys.readouterr().err
+    run_prescribed(tank, liquid, motion, simulation=sim, progress=False)
     assert capsys.readouterr().err == ""
 
     asked = []
+    real_run = scenario_io.run
 
     def short_run(scenario, progress):
         asked.append(progress)
         scenario.simulation = replace(scenario.simulation, duration=0.1)
-        return run(scenario, progress=False)
+        return real_run(scenario, progress=False)
 
-    monkeypatch.setattr("sloshpin.cli.run", short_run)
+    monkeypatch.setattr(scenario_io, "run", short_run)
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
     assert main(["demo", "sway", "--no-plots", "--out", str(tmp_path / "a")]) == 0
     assert main(["demo", "sway", "--no-plots", "--quiet", "--out", str(tmp_path / "b")]) == 0

@@ -123,7 +123,9 @@ def balance_residual(motion, elements):
     assert res.status == "completed", res.message
     t = res.t
     vel = np.array([motion.kinematics(tt)[1] for tt in t])
-    th = res.tank_pose[:, 2]
+    # the pitch angle from the pose's quaternion (qx, qy, qz, qw) of a rotation about y
+    th = 2.0 * np.arctan2(res.tank_pose[:, 4], res.tank_pose[:, 6])
+    np.testing.assert_allclose(th, [motion.kinematics(tt)[0][2] for tt in t], atol=1e-12)
     c, s = np.cos(th), np.sin(th)
     ux = c * vel[:, 0] - s * vel[:, 1]  # world velocity of the origin in tank axes
     uz = s * vel[:, 0] + c * vel[:, 1]

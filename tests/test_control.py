@@ -18,7 +18,8 @@ G = 9.8
 
 def _run(system, q0, controller=None, mode="none", duration=4.0, dt=0.002):
     return sloshpin.run_coupled(
-        system, [q0], None, mode, controller, sloshpin.Initial(),
+        system.with_overrides(liquid={"model": mode}), [q0], None, controller,
+        sloshpin.Initial(),
         sloshpin.Simulation(duration=duration, dt=dt, elements=12, gravity=G),
         sloshpin.Output(sample_interval=dt), progress=False)
 
@@ -75,6 +76,35 @@ def test_pd_with_gravity_compensation_holds_the_target():
     # without any liquid the target is reached exactly
     res = _run(s, 0.0, sloshpin.JointPD([kp], [5.0], hold=[target]), duration=4.0)
     assert abs(res.q[-1, 0] - target) < 1e-6
+
+
+@pytest.mark.parametrize("controller, match", [
+    (lambda: sloshpin.JointPD([1.0, 2.0], [1.0]), r"controller\.kp must have 1 or 1 values"),
+    (lambda: sloshpin.ComputedTorque([1.0], [1.0, 2.0, 3.0]),
+     r"controller\.kd must have 1 or 1 values"),
+    (lambda: sloshpin.ConstantTorque((1.0, 2.0)), r"controller\.torque must have 1 values"),
+    (lambda: sloshpin.JointPD(1.0, 1.0, hold=[0.1, 0.2]), r"returned q of shape \(2,\)"),
+])
+def test_controller_sizes_are_checked_before_the_run(controller, match):
+    s = sloshpin.load(URDF)
+    steps = []
+    with pytest.raises(sloshpin.InputError, match=match):
+        sloshpin.run_coupled(s, [0.1], None, controller(), progress=False,
+                             simulation=sloshpin.Simulation(duration=0.01, elements=12),
+                             callback=lambda t, y: steps.append(t))
+    assert steps == []
+
+
+def test_computed_torque_never_changes_the_model_given():
+    s = sloshpin.load(URDF)
+    pm = sloshpin.payload_model(s, gravity=1.0)
+    before = (pm.nbodies, np.array(pm.gravity.linear), [i.mass for i in pm.inertias])
+    ct = sloshpin.ComputedTorque(10.0, 1.0, hold=[0.2], model=pm)
+    res = _run(s, 0.1, ct, mode="frozen", duration=0.05)
+    assert res.status == "completed", res.message
+    assert (pm.nbodies, [i.mass for i in pm.inertias]) == (before[0], before[2])
+    np.testing.assert_array_equal(pm.gravity.linear, before[1])
+    np.testing.assert_array_equal(s.model.gravity.linear, [0.0, 0.0, -9.81])
 
 
 def test_gravity_compensation_matches_pinocchio():
@@ -191,9 +221,9 @@ def test_minimum_jerk_holds_outside_the_schedule():
 
 @pytest.mark.parametrize("waypoints, match", [
     ([], "at least one waypoint"),
-    ([((0.0, 0.0, 0.0), 0.0)], "duration must be > 0"),
-    ([((0.0, 0.0, 0.0), -1.0)], "duration must be > 0"),
-    ([((0.0, 0.0, 0.0), 1.0, -0.1)], "pause must be >= 0"),
+    ([((0.0, 0.0, 0.0), 0.0)], "duration must be a finite number > 0 s, got 0.0"),
+    ([((0.0, 0.0, 0.0), -1.0)], "duration must be a finite number > 0 s, got -1.0"),
+    ([((0.0, 0.0, 0.0), 1.0, -0.1)], "pause must be a finite number >= 0 s, got -0.1"),
     ([((0.0, 0.0), 1.0)], r"waypoints\[0\].q has 2 values; the start has 3"),
     ([((0.0, math.nan, 0.0), 1.0)], "finite"),
 ])
@@ -247,11 +277,19 @@ def test_computed_torque_is_mass_matrix_times_command_plus_bias():
     cmd = ref[2] + kp * (ref[0] - q) + kd * (ref[1] - v)
     np.testing.assert_allclose(ct.torque(0.0, q, v, s.model, s.data), m @ cmd + b,
                                rtol=1e-12, atol=1e-12)
-    # the payload model takes the caller's gravity (the simulation's) at every call
+    # the payload model is used with the caller's gravity (the simulation's), on the
+    # controller's own copy: the model given is never changed
     pm = sloshpin.payload_model(s, gravity=1.0)
     ct = sloshpin.ComputedTorque(kp, kd, reference=lambda t: ref, model=pm)
-    ct.torque(0.0, q, v, s.model, s.data)
-    np.testing.assert_allclose(pm.gravity.linear, [0, 0, -G])
+    tau = ct.torque(0.0, q, v, s.model, s.data)
+    np.testing.assert_allclose(pm.gravity.linear, [0, 0, -1.0])
+    pg = pin.Model(pm)
+    pg.gravity = pin.Motion(np.array([0, 0, -G]), np.zeros(3))
+    pdata = pg.createData()
+    m = np.asarray(pin.crba(pg, pdata, q)).reshape(n, n)
+    m = np.triu(m) + np.triu(m, 1).T
+    b = np.asarray(pin.nonLinearEffects(pg, pdata, q, v)).reshape(n)
+    np.testing.assert_allclose(tau, m @ cmd + b, rtol=1e-12, atol=1e-12)
 
 
 UR5 = Path(__file__).resolve().parents[1] / "urdf" / "ur5_tank.urdf"
@@ -262,7 +300,7 @@ DQ_UR5 = np.radians([20.0, -15.0, 25.0, 20.0, -20.0, 30.0])
 
 def _ur5_run(system, controller, mode, q0=Q0_UR5, v0=None, duration=0.4, dt=0.002):
     res = sloshpin.run_coupled(
-        system, q0, v0, mode, controller, sloshpin.Initial(),
+        system.with_overrides(liquid={"model": mode}), q0, v0, controller, sloshpin.Initial(),
         sloshpin.Simulation(duration=duration, dt=dt, elements=12, gravity=G),
         sloshpin.Output(sample_interval=dt), progress=False)
     assert res.status == "completed", res.message

@@ -40,7 +40,7 @@ friction, damping 0.15, dt = 0.0037, smoothing every step; elements = 20), 10 s:
   in [0, 1) s they differ by 11.3 mm (the strongly nonlinear start). 10 s take ~15 s.
   Asserted: completed, window [4, 5) below 10 % of [0, 1), residual below 5 %; the summary's
   slosh_decay (range per first-mode period; settled 1.11 s here) says settled by 4 s.
-Liquid modes: "frozen" is the rigid-liquid system (cart 4.8337 rad/s, pendulum 4.3638 rad/s),
+Liquid models: "frozen" is the rigid-liquid system (cart 4.8337 rad/s, pendulum 4.3638 rad/s),
 "none" the bare structure (7.4953, 4.3715 rad/s): each follows its own oracle (cart 1.6e-5 /
 6.1e-5 of q0, pendulum 6.7e-4 / 6.4e-4; zero-crossing frequencies 4.36371 / 4.37141 rad/s).
 
@@ -71,14 +71,14 @@ import sloshpin
 from sloshpin import Initial, JointElements, Output, Simulation, run_coupled
 from sloshpin.coupling import CoupledModel
 from sloshpin.demos import demo_path
-from sloshpin.liquid.model import Discretisation, Kinematics, PotentialFlowLiquid
+from sloshpin.liquid import Bem2dLiquid, Discretisation, TankKinematics
 
 G = 9.8
 
 
-def _run(system, q0, v0=None, mode="bem", surface="flat", amplitude=0.0, elements=20,
+def _run(system, q0, v0=None, mode="bem2d", surface="flat", amplitude=0.0, elements=20,
          dt=None, smoothing=5, duration=10.0, probes=(), sample=None):
-    res = run_coupled(system, q0=q0, v0=v0, mode=mode,
+    res = run_coupled(system.with_overrides(liquid={"model": mode}), q0=q0, v0=v0,
                       initial=Initial(surface=surface, surface_amplitude=amplitude),
                       simulation=Simulation(duration=duration, dt=dt, elements=elements,
                                             gravity=G, smoothing_every=smoothing),
@@ -143,7 +143,7 @@ def test_pendulum_small_amplitude_matches_linear_theory(pendulum_small):
         assert np.abs(other.q[:, 0] - r.q[:, 0]).max() / q0 > 0.02
 
 
-# ------------------------------------------------------------------ liquid modes
+# ------------------------------------------------------------------ liquid models
 def _frequency(t, q):
     """Mean angular frequency from the zero crossings of q (linear interpolation)."""
     i = np.flatnonzero(np.sign(q[:-1]) != np.sign(q[1:]))
@@ -179,12 +179,10 @@ def test_pendulum_frozen_and_removed_liquid(pendulum_small, mode, model, omega):
 # ------------------------------------------------------------------ energy
 def _rest_energy(system, elements):
     """E of the system at rest at q = 0 with the still liquid (the reference level)."""
-    liq = PotentialFlowLiquid(system.tank, system.liquid, G, Discretisation(elements))
-    cm = CoupledModel(system, liq, "bem", gravity=G)
-    n = system.nv
-    kin = Kinematics(np.zeros(2), 0.0, np.array([0.0, 1.0]))
-    y = np.concatenate([np.zeros(2 * n), liq.initial_state(liq.initial_surface("flat"), kin)])
-    st = cm.evaluate(0.0, y, energy=True)
+    liq = Bem2dLiquid(system.tank, system.liquid, G, Discretisation(elements))
+    cm = CoupledModel(system, liq, gravity=G)
+    y = liq.state0(Initial(), TankKinematics.at_rest(G))   # flat, with the tank (at rest)
+    st = cm.evaluate(0.0, np.zeros(system.nq), np.zeros(system.nv), y, energy=True)
     return st.kinetic + st.potential + st.liquid_kinetic + st.liquid_potential
 
 
@@ -239,7 +237,7 @@ def _momentum_check(res, v0):
     m_cart, m_total = 356.0, 856.0
     # the only horizontal force on the cart is the liquid's f_x
     fx = res.wrench[:, 0]
-    np.testing.assert_allclose(m_cart * res.extra["qdd"][:, 0], fx, rtol=0,
+    np.testing.assert_allclose(m_cart * res.qdd[:, 0], fx, rtol=0,
                                atol=1e-9 * np.abs(fx).max())
     com = m_total * res.q[:, 0] + _first_moment(res, 1.0, 1000.0)
     uniform = com[0] + m_total * v0 * res.t
@@ -284,7 +282,7 @@ def paper_pendulum():
     assert st.system.joints["pivot"].pin_coefficient == 0.4
     assert st.system.liquid.damping == 0.15
     sim = replace(sc.simulation, elements=20)
-    res = run_coupled(st.system, st.q0, st.v0, st.mode, st.controller, sc.initial, sim,
+    res = run_coupled(st.system, st.q0, st.v0, st.controller, sc.initial, sim,
                       replace(sc.output, sample_interval=2 * sim.dt), progress=False)
     return st.system, res
 

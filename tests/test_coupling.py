@@ -4,9 +4,9 @@
 1. Liquid frozen: the coupled q-dd equals Pinocchio's ``aba`` of the model with the liquid
    appended to the tank frame's parent joint as a rigid body. The appended inertia is built
    here from ``pin.Inertia.FromBox`` (a b x E x h box on the tank bottom), not from
-   ``liquid_inertia``. Spring-cart, pendulum and example-robot-data's UR5 (tank on tool0,
-   offset and tilted), random q, v, tau, with springs and dampers: agreement to round-off
-   (measured <= 5e-16 relative; asserted 1e-9).
+   ``Bem2dLiquid.section_inertia`` or ``FrozenLiquid``'s own box. Spring-cart, pendulum and
+   example-robot-data's UR5 (tank on tool0, offset and tilted), random q, v, tau, with
+   springs and dampers: agreement to round-off (measured <= 5e-16 relative; asserted 1e-9).
 2. Any liquid mode: q-dd and the reported wrench satisfy the structure's own equation
    ``rnea(q, v, q-dd) = tau + passive + J^T W`` (Pinocchio's inverse dynamics, the wrench
    in T's LOCAL frame) to round-off, for a BEM liquid in motion on all three structures.
@@ -20,7 +20,7 @@
      333.90 N m (S_x = 23.832 kg m from the series of PHYSICS.md 3); BEM 333.25 / 333.69 /
      333.83 at N = 20 / 40 / 80 (asserted 0.5 %). (tests/coupled_theory.py's liquid_loads
      gave 412.55 here until it kept S_x for sway-only structures: it is not used for m_y.)
-   - modes "frozen" and "none": -K q0 / (M + m_l) and -K q0 / M exactly.
+   - models "frozen" and "none": -K q0 / (M + m_l) and -K q0 / M exactly.
    - pendulum at 1 deg, flat and level surface, against ``ct.initial_acceleration``:
      flat 3.3e-5 / 4.7e-5 / 5.0e-5, level 6.2e-4 / 1.3e-4 / 8e-6 at N = 20 / 40 / 80
      (asserted 0.1 % at N = 40).
@@ -28,6 +28,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import coupled_theory as ct
@@ -39,8 +40,9 @@ from test_structure import CART, PEND, ur5_with_tank
 import sloshpin
 from sloshpin import JointElements
 from sloshpin.control import ConstantTorque
-from sloshpin.coupling import CoupledModel, liquid_inertia
-from sloshpin.liquid.model import Discretisation, Kinematics, PotentialFlowLiquid
+from sloshpin.coupling import CoupledModel
+from sloshpin.liquid import Bem2dLiquid, Discretisation, FrozenLiquid, NoLiquid
+from sloshpin.liquid.bem2d import PlaneKinematics
 
 G = 9.8
 
@@ -96,10 +98,11 @@ def _random_state(system, rng):
 @pytest.mark.parametrize("name", ["cart", "pendulum", "ur5"])
 def test_liquid_inertia_at_rest_is_the_box(systems, name):
     s = systems[name]
-    liq = PotentialFlowLiquid(s.tank, s.liquid, G, Discretisation(20))
-    got = liquid_inertia(liq, np.full(liq.n_nodes, s.tank.fill))
+    liq = Bem2dLiquid(s.tank, s.liquid, G, Discretisation(20))
+    got = liq.section_inertia(np.full(liq.n_nodes, s.tank.fill))
     ref = _box_inertia(s.tank, s.liquid.density)
-    np.testing.assert_allclose(got.matrix(), ref.matrix(), rtol=0,
+    assert got.shape == (6, 6)
+    np.testing.assert_allclose(got, ref.matrix(), rtol=0,
                                atol=1e-12 * np.abs(ref.matrix()).max())
 
 
@@ -107,9 +110,14 @@ def test_liquid_inertia_of_a_tilted_surface():
     """A level surface in a tilted tank (xi = h + s x): moments by exact Gauss quadrature of
     the trapezoid, independent of the node polygon."""
     tank = sloshpin.Tank(width=0.8, height=1.0, depth=0.3, fill=0.4)
-    liq = PotentialFlowLiquid(tank, sloshpin.Liquid(density=900.0), G, Discretisation(16))
+    liq = Bem2dLiquid(tank, sloshpin.Liquid(density=900.0), G, Discretisation(16))
     slope = 0.3
-    got = liquid_inertia(liq, tank.fill + slope * liq.x)
+    i6 = liq.section_inertia(tank.fill + slope * liq.x)
+    # the 6 x 6 spatial inertia about T's origin, Pinocchio's [linear; angular] convention:
+    # [[m 1, -m [c]x], [m [c]x, I_O]], I_O the rotational inertia about the origin
+    got_mass = i6[0, 0]
+    got_lever = np.array([i6[5, 1], i6[3, 2], i6[4, 0]]) / got_mass
+    about_origin = i6[3:, 3:]
     gx, gw = np.polynomial.legendre.leggauss(8)
     x, w = 0.4 * gx, 0.4 * gw
     z = tank.fill + slope * x
@@ -124,24 +132,27 @@ def test_liquid_inertia_of_a_tilted_surface():
     i_o = np.array([[e2 + izz_plane, 0.0, -ixz_plane],
                     [0.0, ixx_plane + izz_plane, 0.0],
                     [-ixz_plane, 0.0, ixx_plane + e2]])
-    assert got.mass == pytest.approx(mass, rel=1e-13)
-    np.testing.assert_allclose(got.lever, [cx, 0.0, cz], atol=1e-14)
-    about_origin = got.inertia + mass * (np.dot(got.lever, got.lever) * np.eye(3)
-                                         - np.outer(got.lever, got.lever))
+    assert got_mass == pytest.approx(mass, rel=1e-13)
+    np.testing.assert_allclose(got_lever, [cx, 0.0, cz], atol=1e-14)
     np.testing.assert_allclose(about_origin, i_o, rtol=0, atol=1e-13 * np.abs(i_o).max())
+    # and the whole matrix is the spatial inertia Pinocchio builds from those three
+    lever = np.array([cx, 0.0, cz])
+    i_c = i_o - mass * (lever @ lever * np.eye(3) - np.outer(lever, lever))
+    ref = pin.Inertia(mass, lever, i_c).matrix()
+    np.testing.assert_allclose(i6, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
 
 
 @pytest.mark.parametrize("name", ["cart", "pendulum", "ur5"])
 def test_frozen_liquid_equals_aba_with_the_liquid_appended(systems, name):
     s = systems[name]
-    liq = PotentialFlowLiquid(s.tank, s.liquid, G, Discretisation(20))
+    liq = FrozenLiquid(s.tank, s.liquid, G)
     model, data = _with_rigid_liquid(s)
     rng = np.random.default_rng(3)
     worst = 0.0
     for _ in range(6):
         q, v, tau = _random_state(s, rng)
-        cm = CoupledModel(s, liq, "frozen", ConstantTorque(tuple(tau)), gravity=G)
-        qdd = cm.evaluate(0.0, np.concatenate([q, v])).qdd
+        cm = CoupledModel(s, liq, ConstantTorque(tuple(tau)), gravity=G)
+        qdd = cm.evaluate(0.0, q, v, np.zeros(0)).qdd
         ref = pin.aba(model, data, q, v, tau + _passive(s, q, v))
         worst = max(worst, np.abs(qdd - ref).max() / np.abs(ref).max())
     assert worst < 1e-9, worst
@@ -150,29 +161,30 @@ def test_frozen_liquid_equals_aba_with_the_liquid_appended(systems, name):
 @pytest.mark.parametrize("name", ["cart", "pendulum", "ur5"])
 def test_liquid_removed_equals_aba_of_the_urdf(systems, name):
     s = systems[name]
-    liq = PotentialFlowLiquid(s.tank, s.liquid, G, Discretisation(20))
+    liq = NoLiquid(s.tank, s.liquid, G)
+    gravity_before = np.array(s.model.gravity.linear)
     model = pin.Model(s.model)
     model.gravity = pin.Motion(np.array([0.0, 0.0, -G]), np.zeros(3))
     data = model.createData()
     rng = np.random.default_rng(5)
     for _ in range(4):
         q, v, tau = _random_state(s, rng)
-        cm = CoupledModel(s, liq, "none", ConstantTorque(tuple(tau)), gravity=G)
-        qdd = cm.evaluate(0.0, np.concatenate([q, v])).qdd
+        cm = CoupledModel(s, liq, ConstantTorque(tuple(tau)), gravity=G)
+        qdd = cm.evaluate(0.0, q, v, np.zeros(0)).qdd
         ref = pin.aba(model, data, q, v, tau + _passive(s, q, v))
         np.testing.assert_allclose(qdd, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+    # the coupled model works on its own copy: the system's model (and gravity) is untouched
+    assert cm.model is not s.model
+    np.testing.assert_array_equal(s.model.gravity.linear, gravity_before)
 
 
 # ------------------------------------------------------------------ BEM: the structure equation
 def _bem_state(cm, q, v, surface="mode", amplitude=0.0):
-    """y = [q, v, xi, Phi] with the liquid moving with the tank (absolute Phi of T's motion)."""
+    """The liquid's state [xi, Phi] moving with the tank (absolute Phi of T's motion)."""
     liq = cm.liquid
-    _, vf, _, _, placement = cm.tank_kinematics(q, v)
-    up = placement.rotation.T @ np.array([0.0, 0.0, 1.0])
-    kin = Kinematics(velocity=vf.linear[[0, 2]], omega=float(vf.angular[1]), up=up[[0, 2]],
-                     height=float(placement.translation[2]))
+    kin = PlaneKinematics.of(cm.frame_state(q, v).kinematics)
     xi = liq.initial_surface(surface, amplitude)
-    return np.concatenate([q, v, liq.initial_state(xi, kin)])
+    return liq.initial_state(xi, kin)
 
 
 @pytest.mark.parametrize("name", ["cart", "pendulum", "ur5"])
@@ -181,13 +193,13 @@ def test_bem_qdd_and_wrench_satisfy_the_structure_equation(systems, name):
     model = pin.Model(s.model)
     model.gravity = pin.Motion(np.array([0.0, 0.0, -G]), np.zeros(3))
     data = model.createData()
-    liq = PotentialFlowLiquid(s.tank, s.liquid, G, Discretisation(16))
+    liq = Bem2dLiquid(s.tank, s.liquid, G, Discretisation(16))
     rng = np.random.default_rng(11)
     for _ in range(3):
         q, v, tau = _random_state(s, rng)
         v *= 0.1
-        cm = CoupledModel(s, liq, "bem", ConstantTorque(tuple(tau)), gravity=G)
-        st = cm.evaluate(0.0, _bem_state(cm, q, v, amplitude=0.1 * s.tank.fill))
+        cm = CoupledModel(s, liq, ConstantTorque(tuple(tau)), gravity=G)
+        st = cm.evaluate(0.0, q, v, _bem_state(cm, q, v, amplitude=0.1 * s.tank.fill))
         jac = pin.computeFrameJacobian(model, data, q, s.tank_frame, pin.LOCAL).reshape(6, s.nv)
         lhs = pin.rnea(model, data, q, v, st.qdd)
         rhs = tau + _passive(s, q, v) + jac.T @ st.wrench
@@ -207,9 +219,10 @@ def cart_t0():
     s = _cart()
     out = {}
     for n in (20, 40):
-        liq = PotentialFlowLiquid(s.tank, s.liquid, G, Discretisation(n))
-        cm = CoupledModel(s, liq, "bem", gravity=G)
-        out[n] = cm.evaluate(0.0, _bem_state(cm, np.array([0.1]), np.zeros(1), "flat"))
+        liq = Bem2dLiquid(s.tank, s.liquid, G, Discretisation(n))
+        cm = CoupledModel(s, liq, gravity=G)
+        q, v = np.array([0.1]), np.zeros(1)
+        out[n] = cm.evaluate(0.0, q, v, _bem_state(cm, q, v, "flat"))
     return out
 
 
@@ -241,9 +254,11 @@ def test_spring_cart_initial_wrench(cart_t0):
 @pytest.mark.parametrize("mode, mass", [("frozen", 856.0), ("none", 356.0)])
 def test_spring_cart_initial_acceleration_frozen_and_removed(mode, mass):
     s = _cart()
-    liq = PotentialFlowLiquid(s.tank, s.liquid, G, Discretisation(20))
-    cm = CoupledModel(s, liq, mode, gravity=G)
-    qdd = cm.evaluate(0.0, np.array([0.1, 0.0])).qdd
+    liq = sloshpin.make_liquid(s.tank, dataclasses.replace(s.liquid, model=mode),
+                               sloshpin.Simulation(elements=20, gravity=G))
+    assert liq.name == mode and liq.state_size == 0
+    cm = CoupledModel(s, liq, gravity=G)
+    qdd = cm.evaluate(0.0, np.array([0.1]), np.zeros(1), np.zeros(0)).qdd
     assert qdd[0] == pytest.approx(-20000.0 * 0.1 / mass, rel=1e-12)
 
 
@@ -253,15 +268,16 @@ def test_pendulum_initial_acceleration(surface):
     q0 = math.radians(1.0)
     expected = ct.initial_acceleration(ct.pendulum(g=G, damping=0.15), [q0],
                                        surface=surface)[0]
-    liq = PotentialFlowLiquid(s.tank, s.liquid, G, Discretisation(40))
-    cm = CoupledModel(s, liq, "bem", gravity=G)
-    _, _, _, _, placement = cm.tank_kinematics(np.array([q0]), np.zeros(1))
+    liq = Bem2dLiquid(s.tank, s.liquid, G, Discretisation(40))
+    cm = CoupledModel(s, liq, gravity=G)
+    q, v = np.array([q0]), np.zeros(1)
+    placement = cm.frame_state(q, v).placement
     theta = math.atan2(placement.rotation[0, 2], placement.rotation[2, 2])
     assert theta == pytest.approx(q0, rel=1e-12)
-    y = _bem_state(cm, np.array([q0]), np.zeros(1), "flat")
+    y = _bem_state(cm, q, v, "flat")
     if surface == "level":
         n1 = liq.n_nodes
-        y[2:2 + n1] = liq.initial_surface("level", theta=theta)
-        y[2 + n1:] = 0.0               # at rest: Phi = 0 (any constant)
-    qdd = cm.evaluate(0.0, y).qdd[0]
+        y[:n1] = liq.initial_surface("level", theta=theta)
+        y[n1:] = 0.0                   # at rest: Phi = 0 (any constant)
+    qdd = cm.evaluate(0.0, q, v, y).qdd[0]
     assert qdd == pytest.approx(expected, rel=1e-3)

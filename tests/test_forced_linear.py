@@ -196,7 +196,9 @@ def test_heave_keeps_surface_flat_and_force_hydrostatic():
     assert err < 1e-9, f"f_z differs from -rho b h E (g + a_z) by {err:.1e} of the weight"
     others = np.max(np.abs(res.wrench[:, [0, 4]]))
     assert others < 1e-9 * RHO * B * H * E * G, f"f_x, m_y should vanish: {others:.1e}"
-    np.testing.assert_allclose(res.tank_pose[:, 1], amp * np.sin(w * res.t), atol=1e-15)
+    # the pose (x, y, z, qx, qy, qz, qw): heave moves z only, the tank stays upright
+    np.testing.assert_allclose(res.tank_pose[:, 2], amp * np.sin(w * res.t), atol=1e-15)
+    assert np.all(res.tank_pose[:, [0, 1, 3, 4, 5, 6]] == [0, 0, 0, 0, 0, 1])
 
 
 @pytest.mark.parametrize("theta", [0.1, -0.25])

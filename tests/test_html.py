@@ -1,8 +1,8 @@
-"""The HTML animation export (sloshpin.html): self-contained files, drawn by a real browser.
+"""The HTML animation export (sloshpin.viz.html): self-contained files, drawn by a real browser.
 
 Every bundled demo is run for a fraction of a second and exported; each file is checked to
 be self-contained, and a headless Chromium screenshot must show the liquid (its colour,
-sloshpin.html.LIQUID_RGB) and the structure (pixels of neither the background's nor the
+sloshpin.viz.html.LIQUID_RGB) and the structure (pixels of neither the background's nor the
 liquid's colour). Without /usr/bin/chromium the screenshot tests skip, unless
 SLOSHPIN_REQUIRE_CHROMIUM=1 (the CI sets it), where they fail.
 """
@@ -26,10 +26,10 @@ import umsgpack
 from matplotlib.colors import rgb_to_hsv
 
 import sloshpin
+from sloshpin import InputError, Liquid, Tank, load_result, save_result
 from sloshpin.demos import demo_names, demo_path
-from sloshpin.html import BACKGROUND_RGB, LIQUID_RGB, to_html
 from sloshpin.result import Result
-from sloshpin.tank import InputError
+from sloshpin.viz.html import BACKGROUND_RGB, LIQUID_RGB, to_html
 
 CHROMIUM = Path(shutil.which("chromium") or "/usr/bin/chromium")
 UR5_URDF = Path(__file__).resolve().parents[1] / "urdf" / "ur5_tank.urdf"
@@ -179,9 +179,8 @@ def test_liquid_is_drawn_from_each_frames_surface(tmp_path):
         res = Result(t=t[i:i + 1], probe_x=np.zeros(0), probe_elevation=np.zeros((1, 0)),
                      surface_x=x, surface_elevation=xi[i:i + 1], wrench=np.zeros((1, 6)),
                      energy=np.zeros((1, 4)), volume=np.full(1, 0.5),
-                     tank_pose=np.zeros((1, 3)),
-                     summary={"parameters": {"tank": {"width": 1.0, "height": 1.0,
-                                                      "depth": 1.0, "fill": 0.5}}})
+                     tank_pose=np.array([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]]),
+                     tank=Tank(1.0, 1.0, 1.0, 0.5), liquid=Liquid(), gravity=9.81)
         return to_html(res, tmp_path / f"wave{i}.html")
 
     a, b = (liquid_mask(screenshot(page(i))) for i in (0, 25))   # t = 0 and 1 s
@@ -197,12 +196,13 @@ def test_ur5_light_and_full(tmp_path):
     # show the same pose whenever in the loop the browser takes them
     hold = sloshpin.ComputedTorque(400.0, 40.0, hold=q0,
                                    model=sloshpin.payload_model(system, 9.81))
-    result = sloshpin.run_coupled(system, q0=q0, mode="frozen", controller=hold,
+    result = sloshpin.run_coupled(system.with_overrides(liquid={"model": "frozen"}), q0=q0,
+                                  controller=hold,
                                   simulation=sloshpin.Simulation(duration=0.2),
                                   progress=False)
     assert np.abs(result.q - q0).max() < 1e-6
-    light = result.to_html(tmp_path / "light.html", light=True)
-    full = result.to_html(tmp_path / "full.html")
+    light = to_html(result, tmp_path / "light.html", light=True)
+    full = to_html(result, tmp_path / "full.html")
     assert light.stat().st_size < 3e6
     assert full.stat().st_size > light.stat().st_size
     for page in (light, full):
@@ -217,14 +217,14 @@ def test_ur5_light_and_full(tmp_path):
 
 
 def test_collada_files_are_split_per_node():
-    from sloshpin.html import _collada_parts
     from sloshpin.structure import example_robot_data_dir
+    from sloshpin.viz.html.collada import collada_parts
 
     meshes = example_robot_data_dir() / "example-robot-data/robots/ur_description/meshes/ur5"
     text = (meshes / "visual/wrist1.dae").read_text()   # a camera and two mesh nodes
     obj = {"object": {"type": "_meshfile_object", "format": "dae", "data": text,
                       "uuid": "u"}}
-    parts = _collada_parts(obj)
+    parts = collada_parts(obj)
     assert len(parts) == 2
     for part in parts:
         data = part["object"]["data"]
@@ -234,7 +234,7 @@ def test_collada_files_are_split_per_node():
     assert len({p["object"]["uuid"] for p in parts}) == 2
     single = (meshes / "visual/base.dae").read_text()
     obj = {"object": {"type": "_meshfile_object", "format": "dae", "data": single}}
-    assert _collada_parts(obj) == [obj]
+    assert collada_parts(obj) == [obj]
 
 
 # ------------------------------------------------------------------------------ API
@@ -246,9 +246,9 @@ def test_to_html_after_save_and_load(demo_results, tmp_path, monkeypatch):
 
     monkeypatch.setattr(meshcat.visualizer.ViewerWindow, "__init__", no_server)
     result = demo_result(demo_results, "spring-tank")
-    result.save(tmp_path / "run")
-    loaded = Result.load(tmp_path / "run")
-    page = loaded.to_html(tmp_path / "out" / "anim.html", light=True, max_frames=5)
+    save_result(result, tmp_path / "run")
+    loaded = load_result(tmp_path / "run")
+    page = to_html(loaded, tmp_path / "out" / "anim.html", light=True, max_frames=5)
     assert page.is_file()
     assert_self_contained(page)
     liquid = [c for c in commands(page) if c["type"] == "set_object" and "/liquid/" in c["path"]]
@@ -262,8 +262,8 @@ def test_bad_input_is_a_clear_error(demo_results, tmp_path):
     with pytest.raises(InputError, match="empty"):
         to_html(empty, tmp_path / "x.html")
     missing = tmp_path / "gone" / "robot.urdf"
-    params = dict(result.summary["parameters"], urdf=str(missing))
-    moved = dataclasses.replace(result, summary=dict(result.summary, parameters=params))
+    moved = dataclasses.replace(
+        result, structure=dataclasses.replace(result.structure, urdf=str(missing)))
     with pytest.raises(InputError, match=re.escape(str(missing))):
         to_html(moved, tmp_path / "x.html")
     with pytest.raises(InputError, match="max_frames"):

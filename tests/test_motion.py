@@ -17,8 +17,7 @@ import math
 import numpy as np
 import pytest
 
-from sloshpin import InputError, Kinematics, MotionSum, Still, TableMotion, heave, pitch, sway
-from sloshpin.liquid.model import acceleration_in_tank
+from sloshpin import InputError, Motion, MotionSum, Still, TableMotion, heave, pitch, sway
 
 AXIS = {"sway": 0, "heave": 1, "pitch": 2}
 
@@ -121,19 +120,33 @@ def test_table_from_csv_and_clamped(tmp_path):
         TableMotion.from_csv(bad)
 
 
+class Frozen(Motion):
+    """A motion frozen at one instant: pose (x, z, theta), its rate and its second rate."""
+
+    def __init__(self, pose, velocity, acceleration):
+        self.state = tuple(np.asarray(v, float) for v in (pose, velocity, acceleration))
+
+    def kinematics(self, t):
+        return tuple(v.copy() for v in self.state)
+
+
 def test_frame_conventions():
     """A positive theta turns the tank's x axis towards world -z (right wall goes down)."""
     th = 0.3
     c, s = math.cos(th), math.sin(th)
-    kin = Kinematics.from_pose((0.0, 0.0, th), (1.0, 0.0, 0.0))
+    g = 9.8
+    kin, acc, pose = Frozen((0.0, 0.0, th), (1.0, 0.0, 0.0), (0.0, 1.0, 2.0)).tank_state(0.0, g)
     # world velocity (1, 0) in tank components: (x_T . e_x, z_T . e_x), x_T = (c, -s), z_T = (s, c)
-    np.testing.assert_allclose(kin.velocity, [c, s], atol=1e-15)
+    np.testing.assert_allclose(kin.velocity, [c, 0.0, s], atol=1e-15)
     # the world's up direction in the tank frame: tilted towards -x when the right wall is down
-    np.testing.assert_allclose(kin.up, [-s, c], atol=1e-15)
-    np.testing.assert_allclose(acceleration_in_tank((0.0, 0.0, th), (0.0, 1.0, 2.0)),
-                               [-s, c, 2.0], atol=1e-15)
+    up = -kin.gravity / g
+    np.testing.assert_allclose(up, [-s, 0.0, c], atol=1e-15)
+    np.testing.assert_allclose(acc, [-s, 0.0, c, 0.0, 2.0, 0.0], atol=1e-15)
+    # the world pose: origin (x, 0, z) and the rotation by theta about y as a quaternion
+    np.testing.assert_allclose(pose, [0.0, 0.0, 0.0, 0.0, math.sin(th / 2), 0.0,
+                                      math.cos(th / 2)], atol=1e-15)
     # right wall goes down: the tank point (b/2, 0) has world height -(b/2) sin(theta) < 0
     right_wall_world_z = -0.5 * s
     assert right_wall_world_z < 0
     # the world height of a tank point is up . r (+ the origin's height)
-    assert abs(kin.up @ np.array([0.5, 0.0]) - right_wall_world_z) < 1e-15
+    assert abs(up @ np.array([0.5, 0.0, 0.0]) - right_wall_world_z) < 1e-15

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from sloshpin import Liquid, Output, Simulation, Tank, pitch, run_prescribed, sway
-from sloshpin.plots import plot_result
+from sloshpin.viz.plots import plot_result
 
 NAMES = ["elevation.png", "surface.png", "wrench.png", "energy.png"]
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -19,7 +21,7 @@ def result():
 
 
 def test_plots_write_the_four_pngs(tmp_path, result):
-    paths = result.plot(tmp_path / "plots")  # Result.plot is plot_result
+    paths = plot_result(result, tmp_path / "plots")
     assert [p.name for p in paths] == NAMES
     for p in paths:
         data = p.read_bytes()
@@ -40,6 +42,7 @@ def test_without_probes_and_cut_short(tmp_path):
 
 
 def test_a_single_sample(tmp_path, result):
-    one = type(result)(**{k: v[:1] if k not in ("probe_x", "surface_x") else v
-                          for k, v in result.arrays().items()}, summary=result.summary)
+    one = dataclasses.replace(result, **{k: v[:1] if k not in ("probe_x", "surface_x") else v
+                                         for k, v in result.arrays().items()})
+    assert one.t.size == 1 and one.surface_elevation.shape[0] == 1
     assert [p.name for p in plot_result(one, tmp_path)] == NAMES

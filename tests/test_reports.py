@@ -1,7 +1,7 @@
 """sloshpin.reports: planar_motion_error and the tracking report, against closed forms.
 
 The UR5 of urdf/ur5_tank.urdf in its carry pose has the tank's x axis radial and its y axis
-parallel to shoulder_lift, elbow and wrist_1. With the liquid left out (mode "none") and a
+parallel to shoulder_lift, elbow and wrist_1. With the liquid left out (model "none") and a
 computed-torque controller on the exact model, the joints follow their minimum-jerk
 reference to RK4's error (about 1e-8 rad), so the tank's motion is known in closed form:
 
@@ -34,7 +34,7 @@ Q_CARRY = np.radians([0.0, -90.0, 90.0, -90.0, -90.0, 0.0])
 def _run(system, q1, duration=1.0, move=0.8):
     ref = MinimumJerk(Q_CARRY, [(tuple(q1), move)])
     ctl = ComputedTorque(400.0, 40.0, reference=ref)
-    res = run_coupled(system, Q_CARRY, None, "none", ctl,
+    res = run_coupled(system.with_overrides(liquid={"model": "none"}), Q_CARRY, None, ctl,
                       simulation=Simulation(duration=duration, dt=0.002), progress=False)
     assert res.status == "completed", res.message
     return res, ref
@@ -82,10 +82,10 @@ def test_tracking_report_is_what_the_arrays_say(ur5):
     ref = MinimumJerk(Q_CARRY, [(tuple(q1), 0.5)])
     # a soft PD servo: a visible error, measured independently below
     ctl = sloshpin.JointPD(kp=200.0, kd=20.0, reference=ref)
-    res = run_coupled(ur5, Q_CARRY, None, "none", ctl,
+    res = run_coupled(ur5.with_overrides(liquid={"model": "none"}), Q_CARRY, None, ctl,
                       simulation=Simulation(duration=0.8, dt=0.002), progress=False)
     q_ref = np.array([ref(float(t))[0] for t in res.t])
-    np.testing.assert_allclose(res.extra["q_ref"], q_ref, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(res.q_ref, q_ref, rtol=0, atol=1e-15)
     err = np.abs(res.q - q_ref)
     track = res.summary["tracking"]
     assert track["max_joint_error"] == pytest.approx(err.max(), rel=1e-12)

@@ -11,8 +11,9 @@ import pytest
 
 from sloshpin import InputError, MotionSum, Scenario, Still, TableMotion, Tank, load_scenario, run
 from sloshpin.demos import demo_names, demo_path
+from sloshpin.io.files import summary_of
+from sloshpin.io.schema import TABLES
 from sloshpin.motion import Harmonic
-from sloshpin.scenario import KEYS
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -73,6 +74,7 @@ fill = 0.6
 [liquid]
 density = 998.2
 damping = 0.1
+model = "frozen"
 [motion]
 type = "heave"
 amplitude = 0.01
@@ -99,7 +101,7 @@ plots = false
 """
     sc = load_scenario(write(tmp_path, text))
     assert sc.tank == Tank(2.0, 1.5, 0.7, 0.6)
-    assert (sc.liquid.density, sc.liquid.damping) == (998.2, 0.1)
+    assert (sc.liquid.density, sc.liquid.damping, sc.liquid.model) == (998.2, 0.1, "frozen")
     assert sc.motion == Harmonic("heave", 0.01, 2.0, 0.5)
     i = sc.initial
     assert (i.surface, i.mode, i.surface_amplitude, i.velocity) == ("mode", 3, 0.02, "rest")
@@ -110,7 +112,7 @@ plots = false
     assert (sc.output.sample_interval, sc.output.plots) == (0.05, False)
     params = sc.parameters()
     assert params["motion"] == {"type": "heave", "amplitude": 0.01, "period": 2.0, "phase": 0.5}
-    assert params["tank"]["width"] == 2.0 and params["source"] == str(tmp_path / "s.toml")
+    assert params["simulation"]["elements"] == 24 and params["source"] == str(tmp_path / "s.toml")
 
 
 @pytest.mark.parametrize("kind", ["sway", "heave", "pitch"])
@@ -180,29 +182,34 @@ duration = 1.0
 
 # ---------------------------------------------------------------------------- errors
 @pytest.mark.parametrize("text, key, allowed", [
-    (TANK.replace("fill = 0.5", "fill = 1.5"), "tank.fill", "(0, tank.height = 1.0) m"),
-    (TANK.replace("fill = 0.5", "fill = 1.0"), "tank.fill", "(0, tank.height = 1.0) m"),
+    (TANK.replace("fill = 0.5", "fill = 1.5"), "tank.fill", "(0, tank.height = 1) m, got 1.5"),
+    (TANK.replace("fill = 0.5", "fill = 1.0"), "tank.fill", "(0, tank.height = 1) m, got 1"),
     (TANK.replace("width = 1.0", "width = 0"), "tank.width", "> 0"),
     (TANK.replace("depth = 0.5", "depth = -1.0"), "tank.depth", "> 0"),
     (TANK.replace("height = 1.0", "height = -2"), "tank.height", "> 0"),
     (TANK.replace("fill = 0.5", "fill = nan"), "tank.fill", "> 0"),
-    (TANK + "[liquid]\ndamping = 1.5\n", "liquid.damping", "[0.0, 1.0]"),
+    (TANK + "[liquid]\ndamping = 1.5\n", "liquid.damping", "[0, 1], got 1.5"),
     (TANK + "[liquid]\ndensity = 0\n", "liquid.density", "> 0"),
     (TANK + "[simulation]\nduration = -1\n", "simulation.duration", "> 0"),
     (TANK + "[simulation]\ndt = 0\n", "simulation.dt", "> 0"),
     (TANK + "[simulation]\nelements = 4\n", "simulation.elements", "[8, 2000]"),
-    (TANK + "[simulation]\ntolerance = 0.5\n", "simulation.tolerance", "(0.0, 0.1]"),
-    (TANK + "[simulation]\nsmoothing_every = -1\n", "simulation.smoothing_every", ">= 0"),
+    (TANK + "[simulation]\ntolerance = 0.5\n", "simulation.tolerance", "(0, 0.1], got 0.5"),
+    (TANK + "[simulation]\nsmoothing_every = -1\n", "simulation.smoothing_every",
+     "an integer in [0, 1000000000], got -1"),
     (TANK + "[simulation]\nmax_slope = 0\n", "simulation.max_slope", "> 0"),
     (TANK + "[simulation]\ngravity = 0\n", "simulation.gravity", "> 0"),
-    (TANK + '[simulation]\nmethod = "euler"\n', "simulation.method", "rk4, RK45"),
+    (TANK + '[simulation]\nmethod = "euler"\n', "simulation.method",
+     "one of 'rk4', 'RK45', 'DOP853', 'Radau', 'BDF', 'LSODA', got 'euler'"),
     (TANK + "[output]\nsample_interval = 0\n", "output.sample_interval", "> 0"),
     (TANK + '[motion]\ntype = "sway"\namplitude = 0.1\nperiod = 0\n', "motion.period", "> 0"),
     (TANK + '[motion]\ntype = "pitch"\namplitude = 2.0\nperiod = 1\n', "motion.amplitude",
      "(-pi/2, pi/2) rad"),
-    (TANK + '[initial]\nsurface = "wavy"\n', "initial.surface", "flat, level, mode1"),
-    (TANK + '[initial]\nvelocity = "fast"\n', "initial.velocity", "with-tank, rest"),
-    (TANK + "[initial]\nmode = 0\nsurface = 'mode'\n", "initial.mode", ">= 1"),
+    (TANK + '[initial]\nsurface = "wavy"\n', "initial.surface",
+     "one of 'flat', 'level', 'mode1', 'mode', got 'wavy'"),
+    (TANK + '[initial]\nvelocity = "fast"\n', "initial.velocity",
+     "one of 'with-tank', 'rest', got 'fast'"),
+    (TANK + "[initial]\nmode = 0\nsurface = 'mode'\n", "initial.mode",
+     "an integer in [1, 1000], got 0"),
 ])
 def test_out_of_range_values_name_key_and_range(tmp_path, text, key, allowed):
     msg = error_of(tmp_path, text)
@@ -217,9 +224,10 @@ def test_out_of_range_values_name_key_and_range(tmp_path, text, key, allowed):
      "must be an integer"),
     (TANK + '[output]\nplots = "yes"\n', "output.plots", "must be true or false"),
     (TANK + "[output]\nprobes = 0.05\n", "output.probes", "must be a list of numbers"),
-    (TANK + '[output]\nprobes = ["left"]\n', "output.probes", "must be a list of numbers"),
-    (TANK + "[motion]\ntype = 3\n", "motion.type", "must be one of none, sway"),
-    (TANK + '[motion]\ntype = "table"\nfile = 3\n', "motion.file", "must be a string"),
+    (TANK + '[output]\nprobes = ["left"]\n', "output.probes[0]",
+     "must be a finite number (a list of finite numbers (m from the left wall)), got 'left'"),
+    (TANK + "[motion]\ntype = 3\n", "motion.type", "must be one of 'none', 'sway'"),
+    (TANK + '[motion]\ntype = "table"\nfile = 3\n', "motion.file", "must be a file name"),
     (TANK + '[motion]\ntype = "table"\nfile = "m.csv"\nclamped = 1\n', "motion.clamped",
      "must be true or false"),
     ("tank = 3\n", "tank", "must be a table"),
@@ -252,7 +260,7 @@ def test_unknown_table_lists_allowed_tables(tmp_path):
 
 def test_structure_errors_and_later_features_are_refused_plainly(tmp_path):
     msg = error_of(tmp_path, TANK + '[structure]\nurdf = "a.urdf"\n')
-    assert "a.urdf: no such URDF file" in msg
+    assert "a.urdf: cannot read the URDF: no such file" in msg
     msg = error_of(tmp_path, TANK + '[motion]\ntype = "sway"\namplitude = 0.01\nperiod = 1\n'
                    '[structure]\nurdf = "a.urdf"\n')
     assert "[motion] and [structure] exclude each other" in msg
@@ -274,14 +282,15 @@ def test_output_html_keys(tmp_path):
 
 def test_motion_type_and_its_keys(tmp_path):
     msg = error_of(tmp_path, TANK + '[motion]\ntype = "wobble"\n')
-    assert "motion.type must be one of none, sway, heave, pitch, table, sum" in msg
+    assert ("motion.type must be one of 'none', 'sway', 'heave', 'pitch', 'table', 'sum'"
+            in msg)
     assert "'wobble'" in msg
     msg = error_of(tmp_path, TANK + '[motion]\ntype = "sway"\namplitude = 0.1\nperiod = 1\n'
                    'file = "m.csv"\n')
     assert "unknown key motion.file" in msg
     assert "allowed keys for a motion of type 'sway': amplitude, period, phase, type" in msg
     msg = error_of(tmp_path, TANK + '[motion]\ntype = "sway"\namplitude = 0.1\n')
-    assert "motion.period is required" in msg and "s, > 0" in msg
+    assert "motion.period is required (s; > 0" in msg
     msg = error_of(tmp_path, TANK + "[motion]\namplitude = 0.1\n")
     assert "motion.type is required" in msg
 
@@ -291,11 +300,12 @@ def test_sum_errors_name_the_component(tmp_path):
     assert "motion.components is required" in msg
     msg = error_of(tmp_path, TANK + '[motion]\ntype = "sum"\n[[motion.components]]\n'
                    'type = "sum"\n')
-    assert "motion.components[1].type must be one of sway, heave, pitch, table" in msg
+    assert ("motion.components[1].type must be one of 'sway', 'heave', 'pitch', 'table', got "
+            "'sum'" in msg)
     msg = error_of(tmp_path, TANK + '[motion]\ntype = "sum"\n[[motion.components]]\n'
                    'type = "sway"\namplitude = 0.1\nperiod = 1\n[[motion.components]]\n'
                    'type = "heave"\namplitude = 0.1\nperiod = -1\n')
-    assert "motion.components[2]" in msg and "motion.period" in msg and "> 0" in msg
+    assert "motion.components[2].period must be a finite number > 0 s, got -1" in msg
 
 
 TABLE_SCENARIO = TANK + '[motion]\ntype = "table"\nfile = "m.csv"\n[simulation]\nduration = 1\n'
@@ -313,7 +323,7 @@ TABLE_SCENARIO = TANK + '[motion]\ntype = "table"\nfile = "m.csv"\n[simulation]\
     ("t,x,z,theta\n0,0,0,nan\n1,0,0,0\n2,0,0,0\n3,0,0,0\n", "must be finite"),
     ("t,x,z,theta\n0.5,0,0,0\n1,0,0,0\n2,0,0,0\n3,0,0,0\n", "must start at t <= 0 s"),
     ("t,x,z,theta\n0,0,0,0\n0.3,0,0,0\n0.6,0,0,0\n0.9,0,0,0\n",
-     "simulation.duration = 1.0 s runs past the end of the motion table"),
+     "simulation.duration = 1 s runs past the end of the motion table"),
 ])
 def test_bad_tables(tmp_path, table, expected):
     if table is not None:
@@ -336,7 +346,7 @@ def test_unreadable_tables(tmp_path):
 def test_probe_outside_the_tank(tmp_path):
     msg = error_of(tmp_path, TANK + "[output]\nprobes = [0.5, 1.2]\n")
     assert "output.probes[1] = 1.2 m is outside the tank" in msg
-    assert "[0, tank.width = 1.0] m" in msg
+    assert "[0, tank.width = 1] m" in msg
     assert "output.probes[0]" in error_of(tmp_path, TANK + "[output]\nprobes = [-0.1]\n")
 
 
@@ -373,8 +383,9 @@ probes = [0.05]
     result = run(path, progress=False)
     assert result.status == "completed"
     assert result.t[-1] == pytest.approx(0.2)
-    s = result.summary
-    assert s["tank"] == {"width": 1.0, "height": 1.0, "depth": 0.5, "fill": 0.5}
+    assert result.tank == Tank(1.0, 1.0, 0.5, 0.5)
+    assert summary_of(result)["tank"] == {"width": 1.0, "height": 1.0, "depth": 0.5, "fill": 0.5}
+    s = result.summary["scenario"]
     assert s["motion"]["type"] == "sway" and s["simulation"]["elements"] == 12
     assert s["output"]["probes"] == (0.05,) and s["source"] == str(path)
     assert np.all(np.isfinite(result.probe_elevation))
@@ -393,9 +404,9 @@ def test_a_scenario_built_in_python_runs():
     sc = Scenario(Tank(1.0, 1.0, 1.0, 0.5), Liquid(damping=0.05), sway(0.005, 1.6),
                   simulation=Simulation(duration=0.1, elements=12), output=Output(probes=(0.5,)))
     result = run(sc, progress=False)
-    assert result.status == "completed" and result.summary["source"] is None
-    assert result.summary["motion"] == {"type": "sway", "amplitude": 0.005, "period": 1.6,
-                                        "phase": 0.0}
+    assert result.status == "completed" and result.summary["scenario"]["source"] is None
+    assert result.summary["scenario"]["motion"] == {"type": "sway", "amplitude": 0.005,
+                                                    "period": 1.6, "phase": 0.0}
 
 
 # ---------------------------------------------------------------------------- demos and docs
@@ -423,10 +434,10 @@ def test_user_scenarios_load(path):
 
 def test_readme_documents_every_key():
     readme = (ROOT / "README.md").read_text()
-    for table, keys in KEYS.items():
+    for table, docs in TABLES.items():
         assert f"[{table}]" in readme, table
-        for key in keys:
-            assert f"`{key}`" in readme, f"{table}.{key}"
+        for doc in docs:
+            assert f"`{doc.name}`" in readme, f"{table}.{doc.name}"
 
 
 # ---------------------------------------------------------------------------- [controller]
@@ -435,7 +446,7 @@ CART = ROOT / "urdf" / "spring_tank.urdf"
 
 
 def coupled(controller: str, urdf: Path = PEND, q0: str = "[0.1]") -> str:
-    return (f'[structure]\nurdf = "{urdf}"\nq0 = {q0}\nliquid = "frozen"\n'
+    return (f'[structure]\nurdf = "{urdf}"\nq0 = {q0}\n[liquid]\nmodel = "frozen"\n'
             f"[simulation]\nduration = 0.3\ndt = 0.002\nelements = 12\ngravity = 9.8\n"
             f"[controller]\n{controller}")
 
@@ -449,6 +460,19 @@ pause = 0.05
 q = [-0.1]
 duration = 0.1
 """
+
+
+def test_liquid_model_of_a_coupled_scenario(tmp_path):
+    sc = load_scenario(write(tmp_path, coupled('type = "none"\n')))
+    assert sc.liquid.model == "frozen" and sc.structure.system.liquid.model == "frozen"
+    # the URDF's liquid properties stay: only the model is set
+    assert sc.structure.system.liquid.damping == 0.15
+    msg = error_of(tmp_path, coupled('type = "none"\n').replace('[liquid]\nmodel = "frozen"\n',
+                                                               'liquid = "bem"\n'))
+    assert ("structure.liquid is not allowed: the liquid's model is now [liquid] model, one "
+            "of 'bem2d', 'frozen', 'none'" in msg)
+    msg = error_of(tmp_path, coupled('type = "none"\n').replace('"frozen"', '"bem"'))
+    assert "liquid.model must be one of 'bem2d', 'frozen', 'none', got 'bem'" in msg
 
 
 def test_controller_pd_with_waypoints(tmp_path):
@@ -504,7 +528,8 @@ def test_controller_computed_torque_scenario_tracks_its_waypoints(tmp_path):
 
 
 @pytest.mark.parametrize("text, expected", [
-    ('type = "p-d"\n', "controller.type must be one of none, constant, pd, computed-torque"),
+    ('type = "p-d"\n', "controller.type must be one of 'none', 'constant', 'pd', "
+     "'computed-torque', got 'p-d'"),
     ('type = "pd"\npayload = true\n',
      "unknown key controller.payload; allowed keys for type = 'pd': kd, kp, target, "
      "target_deg, type, waypoints"),
@@ -513,39 +538,45 @@ def test_controller_computed_torque_scenario_tracks_its_waypoints(tmp_path):
      "target, target_deg, type, waypoints"),
     ('type = "computed-torque"\nwaypont = 1\n',
      "unknown key controller.waypont (did you mean 'waypoints'?)"),
-    ('type = "pd"\nkp = -1\n', "controller.kp must be >= 0 (N m/rad or N/m), got -1"),
-    ('type = "computed-torque"\nkd = [-2]\n', "controller.kd must be >= 0 (1/s), got [-2]"),
+    ('type = "pd"\nkp = -1\n', "controller.kp[0] must be a finite number >= 0 (a list of 1 "
+     "finite numbers >= 0 (N m/rad (pd), 1/s^2 (computed-torque); >= 0, one value for all "
+     "joints or one per degree of freedom; one per degree of freedom: pivot)), got -1"),
+    ('type = "computed-torque"\nkd = [-2]\n', "controller.kd[0] must be a finite number >= 0 "
+     "(a list of 1 finite numbers >= 0 (N m s/rad (pd), 1/s (computed-torque); >= 0, as kp; "
+     "one per degree of freedom: pivot)), got -2"),
     ('type = "computed-torque"\nkp = [1, 2]\n',
-     "controller.kp must be a number or a list of 1 numbers (joints pivot), >= 0, in 1/s^2"),
-    ('type = "pd"\nkd = "high"\n', "controller.kd must be a number or a list of 1 numbers"),
+     "controller.kp must be a list of 1 finite numbers >= 0 (N m/rad (pd), 1/s^2 "
+     "(computed-torque)"),
+    ('type = "pd"\nkd = "high"\n', "controller.kd must be a list of 1 finite numbers >= 0"),
     ('type = "computed-torque"\npayload = 1\n', "controller.payload must be true or false"),
     ('type = "pd"\ntarget = [0.2]\ntarget_deg = [10]\n',
      "controller.target and controller.target_deg exclude each other"),
     ('type = "pd"\ntarget = [0.2]\n' + WAYPOINTS_TOML,
      "controller.target and controller.waypoints exclude each other"),
-    ('type = "pd"\ntarget = [0.2, 0.3]\n', "controller.target must be a list of 1 numbers"),
+    ('type = "pd"\ntarget = [0.2, 0.3]\n',
+     "controller.target must be a list of 1 finite numbers (joints pivot), got 2 values: "
+     "[0.2, 0.3]"),
     ('type = "pd"\nwaypoints = []\n', "controller.waypoints must be a non-empty list of tables"),
     ('type = "pd"\nwaypoints = [1.0]\n', "controller.waypoints must be a non-empty list"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 1\n'
      '[[controller.waypoints]]\nq = [0]\nduration = -1\n',
-     "controller.waypoints[2].duration must be > 0 (s, the time to move there from the "
-     "previous point), got -1"),
+     "controller.waypoints[2].duration must be a finite number > 0 s, got -1"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 0\n',
-     "controller.waypoints[1].duration must be > 0"),
+     "controller.waypoints[1].duration must be a finite number > 0 s, got 0"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\n',
      "controller.waypoints[1].duration is required (s, > 0"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = "1"\n',
-     "controller.waypoints[1].duration must be > 0"),
+     "controller.waypoints[1].duration must be a number (> 0 s), got '1'"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 1\npause = -0.5\n',
-     "controller.waypoints[1].pause must be >= 0 (s, the rest at the point before the next "
-     "segment; default 0), got -0.5"),
+     "controller.waypoints[1].pause must be a finite number >= 0 s, got -0.5"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nq_deg = [1]\nduration = 1\n',
      "controller.waypoints[1] needs exactly one of q (m or rad, one per joint: pivot) and "
      "q_deg"),
     ('type = "pd"\n[[controller.waypoints]]\nduration = 1\n',
      "controller.waypoints[1] needs exactly one of q"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1, 2]\nduration = 1\n',
-     "controller.waypoints[1].q must be a list of 1 numbers (joints pivot), got [1, 2]"),
+     "controller.waypoints[1].q must be a list of 1 finite numbers (joints pivot), got 2 "
+     "values: [1, 2]"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 1\nspeed = 2\n',
      "unknown key controller.waypoints[1].speed; allowed keys for a waypoint: duration, "
      "pause, q, q_deg"),

@@ -9,6 +9,7 @@ Pinocchio's subtree masses that the code uses.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import subprocess
 import sys
@@ -22,8 +23,8 @@ import pytest
 import sloshpin
 from sloshpin import InputError, JointElements
 from sloshpin.coupling import CoupledModel
-from sloshpin.liquid.model import Discretisation, PotentialFlowLiquid
-from sloshpin.structure import example_robot_data_dir, friction_limits
+from sloshpin.structure import example_robot_data_dir
+from sloshpin.structure import friction_limits as _friction_limits
 
 ROOT = Path(__file__).resolve().parents[1]
 CART = ROOT / "urdf" / "spring_tank.urdf"
@@ -101,7 +102,8 @@ def test_overrides_copy_and_validate():
 def test_missing_file(tmp_path):
     with pytest.raises(InputError) as e:
         sloshpin.load(tmp_path / "nope.urdf")
-    assert str(tmp_path / "nope.urdf") in str(e.value) and "no such URDF file" in str(e.value)
+    assert str(tmp_path / "nope.urdf") in str(e.value)
+    assert "cannot read the URDF: no such file" in str(e.value)
 
 
 def test_not_xml(tmp_path):
@@ -153,14 +155,14 @@ def test_tank_link_that_does_not_exist(tmp_path):
 @pytest.mark.parametrize("old, new, expected", [
     ('width="1.0" ', "", "attribute 'width' is missing"),
     ('link="tank" width', "width", "attribute 'link' is missing"),
-    ('fill="0.5"', 'fill="1.5"', "tank.fill must be in (0, tank.height = 1.0) m, got 1.5"),
-    ('fill="0.5"', 'fill="1.0"', "tank.fill must be in (0, tank.height = 1.0) m, got 1.0"),
-    ('width="1.0"', 'width="0"', "tank.width must be a finite number > 0, got 0.0"),
-    ('width="1.0"', 'width="-1"', "tank.width must be a finite number > 0, got -1.0"),
+    ('fill="0.5"', 'fill="1.5"', "tank.fill must be in (0, tank.height = 1) m, got 1.5"),
+    ('fill="0.5"', 'fill="1.0"', "tank.fill must be in (0, tank.height = 1) m, got 1"),
+    ('width="1.0"', 'width="0"', "tank.width must be a finite number > 0 m, got 0.0"),
+    ('width="1.0"', 'width="-1"', "tank.width must be a finite number > 0 m, got -1.0"),
     ('depth="1.0"', 'depth="inf"', "attribute depth='inf' must be 1 finite number(s)"),
     ('width="1.0"', 'width="wide"', "attribute width='wide' must be 1 number(s)"),
     ('density="1000"', 'density="0"', "liquid.density must be a finite number > 0"),
-    ('damping="0.05"', 'damping="2"', "liquid.damping must be in [0.0, 1.0], got 2.0"),
+    ('damping="0.05"', 'damping="2"', "liquid.damping must be in [0, 1], got 2.0"),
     ('density="1000"', 'density="1000" colour="red"', "unknown attribute(s) colour; allowed:"),
     ('damping="0.05"/>', 'damping="0.05" xyz="0 0"/>', "attribute xyz='0 0' must be 3 finite"),
     ('damping="0.05"/>', 'damping="0.05" rpy="0 nan 0"/>', "attribute rpy='0 nan 0' must be 3"),
@@ -196,13 +198,19 @@ def test_joint_index_of_a_fixed_joint():
 @pytest.mark.parametrize("key", ["stiffness", "damping", "coulomb", "pin_coefficient",
                                  "pin_radius"])
 def test_joint_elements_reject_negative_values(key):
-    with pytest.raises(InputError, match=rf"joint\.{key} must be in \[0\.0, inf\]"):
+    with pytest.raises(InputError, match=rf"joint\.{key} must be a finite number >= 0, got -1\.0"):
         JointElements(**{key: -1.0})
     with pytest.raises(InputError, match=rf"joint\.{key}"):
         JointElements(**{key: math.nan})
 
 
 # ------------------------------------------------------------------ friction limits
+def friction_limits(system, liquid_mass, gravity):
+    """sloshpin.structure.friction_limits for ``system``'s tank and joint elements."""
+    tank_joint = system.model.frames[system.tank_frame].parentJoint
+    return _friction_limits(system.model, tank_joint, system.joints, liquid_mass, gravity)
+
+
 def _urdf_masses(path: Path) -> dict[str, float]:
     root = ET.parse(path).getroot()
     out = {}
@@ -222,9 +230,10 @@ def test_pendulum_pin_friction_is_eq_49():
     np.testing.assert_allclose(friction_limits(s, 0.0, G), [0.40 * 0.0125 * 1.95 * 9.8],
                                rtol=1e-14)
     # the coupled model uses the liquid's weight unless the liquid is removed
-    liq = PotentialFlowLiquid(s.tank, s.liquid, G, Discretisation(12))
-    for mode, m in (("bem", m_liquid), ("frozen", m_liquid), ("none", 0.0)):
-        cm = CoupledModel(s, liq, mode, gravity=G)
+    sim = sloshpin.Simulation(elements=12, gravity=G)
+    for mode, m in (("bem2d", m_liquid), ("frozen", m_liquid), ("none", 0.0)):
+        liq = sloshpin.make_liquid(s.tank, dataclasses.replace(s.liquid, model=mode), sim)
+        cm = CoupledModel(s, liq, gravity=G)
         np.testing.assert_allclose(cm.friction, [0.40 * 0.0125 * (1.95 + m) * 9.8],
                                    rtol=1e-14, err_msg=mode)
 
@@ -300,24 +309,29 @@ def test_cli_valid_coupled_scenario_runs(tmp_path):
 
 @pytest.mark.parametrize("old, new, expected", [
     ("q0 = [0.1]", "q0 = [0.1, 0.2]",
-     "structure.q0 must be a list of 1 numbers (joints pivot), got [0.1, 0.2]"),
-    ("q0 = [0.1]", "q0 = 0.1", "structure.q0 must be a list of 1 numbers"),
-    ("q0 = [0.1]", "q0 = [0.1]\nv0 = [1.0, 2.0]", "structure.v0 must be a list of 1 numbers"),
+     "structure.q0 must be a list of 1 finite numbers (joints pivot), got 2 values: "
+     "[0.1, 0.2]"),
+    ("q0 = [0.1]", "q0 = 0.1",
+     "structure.q0 must be a list of 1 finite numbers (joints pivot), got 0.1"),
+    ("q0 = [0.1]", "q0 = [0.1]\nv0 = [1.0, 2.0]",
+     "structure.v0 must be a list of 1 finite numbers (one per degree of freedom: pivot)"),
     ("q0 = [0.1]", "q0 = [0.1]\nq0_deg = [5.0]", "give structure.q0 or structure.q0_deg"),
     ("[structure.joints.pivot]", "[structure.joints.hinge]",
      f"{PEND}: no joint named 'hinge'; joints: pivot"),
     ("radius = 0.0125", "radius = -0.0125",
-     "structure.joints.pivot.pin_friction.radius must be a finite number > 0, got -0.0125"),
+     "structure.joints.pivot.pin_friction.radius must be a finite number > 0 m, got -0.0125"),
     ("coefficient = 0.40", "coefficient = -1",
-     "structure.joints.pivot.pin_friction.coefficient must be in [0.0, inf], got -1"),
+     "structure.joints.pivot.pin_friction.coefficient must be a finite number >= 0, got -1"),
     ("pin_friction = { coefficient = 0.40, radius = 0.0125 }", "pin_friction = 0.4",
      "structure.joints.pivot.pin_friction must be a table { coefficient = ..., radius = ... }"),
     ("pin_friction = { coefficient = 0.40, radius = 0.0125 }",
      "pin_friction = { coefficient = 0.40 }", "structure.joints.pivot.pin_friction.radius"),
     ("damping = 0.01", "dampng = 0.01",
-     "structure.joints.pivot: unknown key(s) dampng; allowed: coulomb, damping"),
-    ("damping = 0.01", "damping = -0.01", "structure.joints.pivot: joint.damping must be in"),
-    ("pendulum_tank.urdf", "nope.urdf", "nope.urdf: no such URDF file"),
+     "unknown key structure.joints.pivot.dampng (did you mean 'damping'?); allowed keys in "
+     "[structure.joints.pivot]: coulomb, damping, pin_friction, rest, stiffness"),
+    ("damping = 0.01", "damping = -0.01",
+     "structure.joints.pivot.damping must be a finite number >= 0, got -0.01"),
+    ("pendulum_tank.urdf", "nope.urdf", "nope.urdf: cannot read the URDF: no such file"),
 ], ids=["q0-length", "q0-scalar", "v0-length", "q0-and-q0_deg", "unknown-joint",
         "pin-radius", "pin-coefficient", "pin-not-table", "pin-no-radius", "joint-key",
         "joint-damping", "urdf-missing"])
@@ -337,4 +351,4 @@ def test_cli_bad_urdf_names_both_files(tmp_path):
     p, path = _run_cli(tmp_path, text)
     assert p.returncode == 2 and "Traceback" not in p.stderr
     assert p.stderr.startswith(f"sloshpin: error: {path}: {bad}: <sloshpin:tank>: tank.fill "
-                               f"must be in (0, tank.height = 1.0) m, got 1.5"), p.stderr
+                               f"must be in (0, tank.height = 1) m, got 1.5"), p.stderr

@@ -1,4 +1,4 @@
-"""Free-surface operators (sloshpin.liquid.surface): derivative, smoothing, quadrature.
+"""Free-surface operators (sloshpin.liquid.bem2d.surface): derivative, smoothing, quadrature.
 
 Exact properties, so the tolerances are round-off (1e-12 relative to the data), except the
 derivative's convergence on a smooth non-polynomial function: the not-a-knot cubic spline's
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sloshpin.liquid.surface import (
+from sloshpin.liquid.bem2d.surface import (
     derivative_matrix,
     mode_shape,
     smoothing_matrix,

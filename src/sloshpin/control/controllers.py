@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .. import checks
 from ..errors import InputError
 from .references import Hold
 
@@ -51,10 +52,8 @@ class ConstantTorque(Controller):
     tau: tuple[float, ...]
 
     def __post_init__(self) -> None:
-        tau = np.asarray(self.tau, float).reshape(-1)
-        if not np.all(np.isfinite(tau)):
-            raise InputError(f"controller.torque must be finite numbers, got {self.tau!r}")
-        object.__setattr__(self, "tau", tuple(tau.tolist()))
+        tau = self.tau.tolist() if isinstance(self.tau, np.ndarray) else self.tau
+        object.__setattr__(self, "tau", tuple(checks.vector("controller.torque", tau).tolist()))
 
     def bound(self, model):
         if len(self.tau) != model.nv:
@@ -119,15 +118,9 @@ def _evaluate(reference, t: float, q: np.ndarray, model: pin.Model):
 def _gains(kp, kd, what: str):
     out = []
     for key, g in (("kp", kp), ("kd", kd)):
-        try:
-            g = np.atleast_1d(np.asarray(g, float))
-        except (TypeError, ValueError):
-            raise InputError(f"controller.{key} must be numbers >= 0 ({what}), "
-                             f"got {g!r}") from None
-        if g.ndim != 1 or not np.all(np.isfinite(g)) or np.any(g < 0):
-            raise InputError(f"controller gains kp and kd must be finite and >= 0 ({what}), "
-                             f"got {key} = {g.tolist()}")
-        out.append(g)
+        g = g.tolist() if isinstance(g, np.ndarray) else g
+        g = [g] if checks.is_number(g) else g
+        out.append(checks.vector(f"controller.{key}", g, lo=0.0, what=what))
     return out
 
 

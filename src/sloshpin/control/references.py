@@ -48,19 +48,16 @@ class Waypoint:
     def __post_init__(self) -> None:
         q = self.q.tolist() if isinstance(self.q, np.ndarray) else self.q
         object.__setattr__(self, "q", tuple(checks.vector("waypoint q", q).tolist()))
-        object.__setattr__(self, "duration",
-                           checks.positive("waypoint duration", self.duration, "s"))
-        object.__setattr__(self, "pause", checks.non_negative("waypoint pause", self.pause, "s"))
+        object.__setattr__(self, "duration", checks.positive(
+            "waypoint duration", self.duration, "s: the time to move there from the previous "
+            "point"))
+        object.__setattr__(self, "pause", checks.non_negative(
+            "waypoint pause", self.pause, "s: the rest at the point before the next segment"))
 
 
 def _frozen_vector(value, what: str) -> np.ndarray:
     """``value`` as a read-only 1-D float array of finite numbers, or an InputError."""
-    try:
-        v = np.atleast_1d(np.asarray(value, float))
-    except (TypeError, ValueError):
-        v = np.array([np.nan])
-    if v.ndim != 1 or not np.all(np.isfinite(v)):
-        raise InputError(f"{what} must be a list of finite numbers, got {value!r}")
+    v = checks.vector(what, value.tolist() if isinstance(value, np.ndarray) else value)
     v.setflags(write=False)
     return v
 

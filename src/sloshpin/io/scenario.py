@@ -98,7 +98,7 @@ class Scenario:
         st = self.structure
         return {
             "motion": self.motion_spec if self.motion_spec is not None
-            else {"type": repr(self.motion)},
+            else describe_motion(self.motion),
             "initial": asdict(self.initial),
             "simulation": asdict(self.simulation),
             "output": asdict(self.output),
@@ -109,6 +109,20 @@ class Scenario:
                 "joints": {k: asdict(v) for k, v in st.system.joints.items()},
                 "controller": repr(st.controller)},
         }
+
+
+def describe_motion(motion: Motion) -> dict[str, Any]:
+    """A motion object as a dict in the scenario file's terms (tables give their time span)."""
+    if isinstance(motion, Still):
+        return {"type": "none", "pose": list(motion.pose)}
+    if isinstance(motion, Harmonic):
+        return {"type": motion.axis, "amplitude": motion.amplitude, "period": motion.period,
+                "phase": motion.phase}
+    if isinstance(motion, MotionSum):
+        return {"type": "sum", "components": [describe_motion(m) for m in motion.terms]}
+    if isinstance(motion, TableMotion):
+        return {"type": "table", "t_start": motion.t0, "t_end": motion.t1}
+    return {"type": type(motion).__name__}
 
 
 # ---------------------------------------------------------------------------- loading
