@@ -221,9 +221,10 @@ def test_minimum_jerk_holds_outside_the_schedule():
 
 @pytest.mark.parametrize("waypoints, match", [
     ([], "at least one waypoint"),
-    ([((0.0, 0.0, 0.0), 0.0)], "duration must be a finite number > 0 s, got 0.0"),
-    ([((0.0, 0.0, 0.0), -1.0)], "duration must be a finite number > 0 s, got -1.0"),
-    ([((0.0, 0.0, 0.0), 1.0, -0.1)], "pause must be a finite number >= 0 s, got -0.1"),
+    ([((0.0, 0.0, 0.0), 0.0)], "duration must be a finite number > 0 s: the time.*, got 0.0"),
+    ([((0.0, 0.0, 0.0), -1.0)], "duration must be a finite number > 0 s: .*, got -1.0"),
+    ([((0.0, 0.0, 0.0), 1.0, -0.1)],
+     "pause must be a finite number >= 0 s: the rest.*, got -0.1"),
     ([((0.0, 0.0), 1.0)], r"waypoints\[0\].q has 2 values; the start has 3"),
     ([((0.0, math.nan, 0.0), 1.0)], "finite"),
 ])
@@ -293,7 +294,6 @@ def test_computed_torque_is_mass_matrix_times_command_plus_bias():
 
 
 UR5 = Path(__file__).resolve().parents[1] / "urdf" / "ur5_tank.urdf"
-needs_ur5 = pytest.mark.skipif(not UR5.exists(), reason="urdf/ur5_tank.urdf not written yet")
 Q0_UR5 = np.radians([0.0, -90.0, 90.0, -90.0, -90.0, 0.0])
 DQ_UR5 = np.radians([20.0, -15.0, 25.0, 20.0, -20.0, 30.0])
 
@@ -307,7 +307,6 @@ def _ur5_run(system, controller, mode, q0=Q0_UR5, v0=None, duration=0.4, dt=0.00
     return res
 
 
-@needs_ur5
 def test_computed_torque_with_the_exact_model_tracks_exactly():
     # with an exact model the error obeys e'' + kd e' + kp e = 0 from e(0) = e'(0) = 0, so
     # it stays 0: what remains is RK4's error (O(dt^4)). Measured max |e|: 2.4e-8 rad at
@@ -351,7 +350,6 @@ def _second_order(e0, ed0, kp, kd, t):
     return c1 * np.exp(r1 * t) + (e0 - c1) * np.exp(r2 * t)
 
 
-@needs_ur5
 def test_computed_torque_error_dynamics_are_the_closed_form():
     # per joint: underdamped (zeta 0.2, 0.5), critically damped, overdamped, pure stiffness,
     # starting off the trajectory (position and velocity errors) while it moves.

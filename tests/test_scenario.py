@@ -442,6 +442,9 @@ def test_readme_documents_every_key():
 
 # ---------------------------------------------------------------------------- [controller]
 PEND = ROOT / "urdf" / "pendulum_tank.urdf"
+# what a waypoint's duration and pause are, as the messages say
+DUR = ": the time to move there from the previous point"
+PAUSE = ": the rest at the point before the next segment"
 CART = ROOT / "urdf" / "spring_tank.urdf"
 
 
@@ -560,15 +563,15 @@ def test_controller_computed_torque_scenario_tracks_its_waypoints(tmp_path):
     ('type = "pd"\nwaypoints = [1.0]\n', "controller.waypoints must be a non-empty list"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 1\n'
      '[[controller.waypoints]]\nq = [0]\nduration = -1\n',
-     "controller.waypoints[2].duration must be a finite number > 0 s, got -1"),
+     "controller.waypoints[2].duration must be a finite number > 0 s" + DUR + ", got -1"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 0\n',
-     "controller.waypoints[1].duration must be a finite number > 0 s, got 0"),
+     "controller.waypoints[1].duration must be a finite number > 0 s" + DUR + ", got 0"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\n',
      "controller.waypoints[1].duration is required (s, > 0"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = "1"\n',
-     "controller.waypoints[1].duration must be a number (> 0 s), got '1'"),
+     "controller.waypoints[1].duration must be a number (> 0 s" + DUR + "), got '1'"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nduration = 1\npause = -0.5\n',
-     "controller.waypoints[1].pause must be a finite number >= 0 s, got -0.5"),
+     "controller.waypoints[1].pause must be a finite number >= 0 s" + PAUSE + ", got -0.5"),
     ('type = "pd"\n[[controller.waypoints]]\nq = [1]\nq_deg = [1]\nduration = 1\n',
      "controller.waypoints[1] needs exactly one of q (m or rad, one per joint: pivot) and "
      "q_deg"),
