@@ -34,13 +34,17 @@ measured at commit fbfe13e, wall mesh graded towards the surface, >= 0.4 N wall 
       (N = 160: A_xx -3.90e-4, A_x,rot -1.75e-4, A_rot,x -1.50e-4, A_rot,rot -8.0e-5)
 
 (Before fbfe13e, with uniform walls of h/dx elements, h/b = 0.2 had m_0 0.81 % off at N = 40.)
-At the default resolution (40) all three depths meet the issue's 0.5 %: margins 3.6 (0.5),
-4.5 (1.0) and only 1.2 (0.2, m_0 -0.42 %). The asymmetry |A_x,rot - A_rot,x| /
+At the default resolution (40) the worst entries, re-measured, are -0.138 % (h/b = 0.5,
+m_0), -0.110 % (1.0, A_rot,rot) and -0.417 % (0.2, m_0). Asserted, as the README states
+them: 0.2 % for h/b = 0.5 and 1 (margins 1.45 and 1.8) and the issue's 0.5 % for the shallow
+h/b = 0.2 (margin 1.2: the BEM solve is deterministic, nothing in it varies between runs
+but round-off, 1e-15). The asymmetry |A_x,rot - A_rot,x| /
 sqrt(A_xx A_rot,rot) at N = 40 is 3.8e-4 (0.5), 1.6e-4 (1.0), 4.1e-4 (0.2) and falls with N;
 asserted below 2e-3. Refinement on N = 10, 20, 40: order asserted >= 1.5 for h/b = 0.5 and
-1.0 (observed >= 1.71); for h/b = 0.2 the moment due to a horizontal acceleration, A_rot,x,
+1.0 (observed 1.71 to 1.86); for h/b = 0.2 the moment due to a horizontal acceleration, A_rot,x,
 converges more slowly (orders 0.81, 1.23, 1.39, 1.49 up to N = 160), so there the study runs
-on N = 20, 40, 80 and asserts >= 1.2.
+on N = 20, 40, 80 and asserts >= 1.2 (observed 1.22 and 1.39 for A_rot,x, >= 1.55 for the
+others).
 """
 
 from __future__ import annotations
@@ -115,11 +119,12 @@ def relative_errors(hb, elements):
     return a, ex, rel
 
 
-@pytest.mark.parametrize("hb", [0.5, 1.0, 0.2])
-def test_default_resolution_within_half_percent(hb):
+# the README's bounds at N = 40; measured worst entries 0.138 %, 0.110 %, 0.417 %
+@pytest.mark.parametrize("hb,limit", [(0.5, 2e-3), (1.0, 2e-3), (0.2, 5e-3)])
+def test_default_resolution_within_readme_bound(hb, limit):
     a, ex, rel = relative_errors(hb, 40)
     worst = max(rel, key=lambda k: abs(rel[k]))
-    assert abs(rel[worst]) < 5e-3, (
+    assert abs(rel[worst]) < limit, (
         f"h/b = {hb}: relative errors " + ", ".join(f"{k} {v:+.2e}" for k, v in rel.items())
         + f"; exact {np.array2string(ex, precision=4)}")
 

@@ -9,11 +9,14 @@ phi dphi/dn) and 3 (potential relative to the still liquid). Fig. 5 tank (b = 1,
        dt = T_1/100:  N = 20: 6.2e-5   N = 40: 1.5e-5   (order 2.1)
        N = 40:        dt = T_1/100, /200, /400: 1.5e-5 (unchanged: the spatial error rules)
 
-   Issue criterion 0.5 %: margin 340 at N = 40. The time integration's share shows at
+   Re-measured: 6.2e-5 (N = 20), 1.47e-5 (N = 40), order 2.07. Asserted: 3e-5 at N = 40, the
+   README's bound (margin 2.0; the issue's criterion was 0.5 %), and order >= 1.5 from N = 20
+   to 40 (second order expected). The time integration's share shows at
    coarse steps (N = 20), as the secular drift (mean of E over the last period minus over
    the first, / E_0):
 
-       dt = T_1/15: -6.0e-3   T_1/30: -2.0e-4   T_1/60: -7.6e-6    (orders 4.9, 4.7; RK4)
+       dt = T_1/15: -6.0e-3   T_1/30: -2.0e-4   T_1/60: -7.6e-6    (orders 4.9, 4.7; RK4;
+       re-measured: ratios 30 and 26)
 
    asserted: the drift falls by more than 8 per halving (order >= 3).
    Volume: constant to 7e-16 relative (asserted 1e-12).
@@ -30,7 +33,10 @@ phi dphi/dn) and 3 (potential relative to the still liquid). Fig. 5 tank (b = 1,
        pitch  N = 20: 3.6e-4   N = 40: 1.0e-4   (dt / 2: 1.04e-4)
        sum    N = 20: 6.5e-4   N = 40: 2.1e-4
 
-   asserted: below 1e-3 at N = 40, and falling with N at order >= 1.5.
+   Re-measured at the default dt = T_1/50 (N = 20 / 40, order): sway 5.9e-4 / 1.49e-4 (2.0),
+   pitch 3.6e-4 / 1.00e-4 (1.85), sum 9.7e-4 / 2.95e-4 (1.71).
+   Asserted: below 5e-4 at N = 40, the README's bound (margin 1.7 for the sum, 3.4 and 5 for
+   sway and pitch), and falling with N at order >= 1.5.
 """
 
 from __future__ import annotations
@@ -76,7 +82,8 @@ def test_energy_conserved_over_five_periods(free_runs):
     # potential energy of the start: rho g E int (xi^2 - h^2)/2 = rho g E a^2 b / 4
     assert abs(en[0] / (1000.0 * G * 0.05**2 * B / 4) - 1) < 2e-3
     err = np.max(np.abs(en - en[0])) / en[0]
-    assert err < 5e-3, f"energy changed by {err:.2e} of E_0 = {en[0]:.4f} J over five periods"
+    # the README's 3e-5; measured 1.47e-5 (margin 2.0)
+    assert err < 3e-5, f"energy changed by {err:.2e} of E_0 = {en[0]:.4f} J over five periods"
     assert res.t[-1] >= 5 * T1 - 1e-9
 
 
@@ -142,7 +149,8 @@ def balance_residual(motion, elements):
 ])
 def test_forced_energy_balance(name, motion):
     r40, de = balance_residual(motion, 40)
-    assert r40 < 1e-3, (f"{name}: energy change and work of the tank differ by {r40:.2e} of "
+    # the README's 5e-4; measured 1.5e-4, 1.0e-4, 2.95e-4 (margins 3.4, 5, 1.7)
+    assert r40 < 5e-4, (f"{name}: energy change and work of the tank differ by {r40:.2e} of "
                         f"max |dE| = {de:.3f} J")
     r20, _ = balance_residual(motion, 20)
     order = math.log2(r20 / r40)

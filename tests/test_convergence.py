@@ -10,10 +10,15 @@ time as a fraction of the peak elevation, about 52.5 mm):
 - elements, dt = T_1/200: N = 20: 0.93 %, N = 40: 0.15 % against N = 60 (order 2.7);
 - time step, N = 40: T_1/20: 0.10 %, T_1/40: 0.0067 %, T_1/80: 0.0004 % against T_1/160
   (order 4.0, RK4).
-Here, cheaper (5 T_1): N = 20, 40, 80 at the default dt T_1/50 give 0.98 % and 0.19 %
-against N = 80 (order 2.4): the default N = 40 must be within 1 % of the peak of N = 80 (the
-resolution criterion of the issue) with an observed order >= 1.5; dt = T_1/20, /40 against
-T_1/80 give 0.106 % and 0.0064 % (order 4.05): asserted order >= 3.
+Here, cheaper (5 T_1): N = 20, 40, 80 at the default dt T_1/50 (smoothing every 5 steps) give
+0.98 % and 0.194 % against N = 80 (order 2.34); dt = T_1/20, /40 against T_1/80 at N = 40
+give 0.105 % and 0.0064 % (order 4.02). Asserted, as the README states them: N = 40 within
+0.3 % of the peak of N = 80 (margin 1.5; the issue's resolution criterion was 1 %) with an
+observed order >= 1.8 (second-order elements), dt = T_1/40 within 0.01 % of T_1/80 (margin
+1.55) with an observed order >= 3.5 (RK4). The errors are against the finest level, not
+against the limit, so they understate the error of the finest level itself; an order check
+is what says the sequence converges.
+The 10-s, N = 120 figures of the README are benchmarks/convergence.py's, not this test's.
 """
 
 from __future__ import annotations
@@ -61,7 +66,10 @@ def test_fig5_converges(kind):
     errs, peak = errors(runs)
     assert peak > 0.04, f"the case is not the nonlinear one: peak {peak:.4f} m"
     order = math.log(errs[0] / errs[1]) / math.log(2.0)
-    assert errs[1] < 0.01, (f"{kind}: level {levels[1]} differs from {levels[2]} by "
-                            f"{errs[1]:.3%} of the peak (need < 1 %)")
-    assert order > (1.5 if kind == "elements" else 3.0), (
+    # the README's bounds (module docstring): measured 0.194 % / order 2.34 (elements),
+    # 0.0064 % / order 4.02 (time step)
+    limit, min_order = (3e-3, 1.8) if kind == "elements" else (1e-4, 3.5)
+    assert errs[1] < limit, (f"{kind}: level {levels[1]} differs from {levels[2]} by "
+                             f"{errs[1]:.4%} of the peak (need < {limit:.2%})")
+    assert order > min_order, (
         f"{kind}: errors {errs} against level {levels[2]}: observed order {order:.2f}")

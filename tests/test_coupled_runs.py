@@ -1,19 +1,27 @@
 """Coupled runs (issue 3 "Evidence"): sloshpin.run_coupled against the independent linear
 coupled oracle tests/coupled_theory.py and against conservation laws. g = 9.8 throughout.
 
-Numbers below are measured on this machine kind (they set the tolerances).
+Numbers below are measured on this machine kind. The tolerances are the README's bounds,
+each above the measured value by the margin stated; the references are the oracle's linear
+theory and the conservation laws, never an earlier run.
 
 Small amplitude, spring-cart (q0 = 2 mm, K = 20000, C = 266.83, liquid damping 0.05, flat
 start, default dt = T_1/50 = 0.0236 s, smoothing every 5 steps), 10 s, max |q - q_ct| / q0:
     N = 20: 0.71 %   N = 40: 0.18 %   N = 80: 0.044 %      (order 2; dt = 0.01 at N = 20: 0.76 %)
   wall elevation, max error / max elevation: 7.8 % / 3.2 % / 1.3 %.
-  Asserted: 3 % of q0 at N = 20 and 40 with the error falling > 2.5x; elevation 5 % at N = 40.
+  Re-measured: q 0.707 % (N = 20), 0.183 % (N = 40), order 1.95; elevation 7.7 % / 3.1 %.
+  Asserted: 0.3 % of q0 at N = 40 (the README's bound, margin 1.64), 1 % at N = 20 (margin
+  1.41), the error falling > 2.5x (second order; measured 3.9x); elevation 5 % at N = 40
+  (margin 1.6).
 Small amplitude, pendulum (q0 = 1 deg, C = 0.01, no pin friction, damping 0.15, level start:
 the oracle's "level" is the same surface, horizontal in the world), 10 s:
     q: N = 20: 0.10 %, N = 40: 0.05 % of q0 (dt = T_1/25 at N = 20: 0.03 %);
-    wall elevation (0.85 mm peak): 3.7 % / 2.3 %.
+    wall elevation (0.85 mm peak): 3.7 % / 2.3 %. Re-measured: q 0.097 % (N = 20), 0.053 %
+    (N = 40); elevation 3.8 % / 2.4 %.
   The liquid changes this q(t) little: the oracle's exact vs rigid-liquid responses differ by
-  2.3 % of q0, exact vs no liquid by 5.0 %; asserted 1 % (and 6 % on the elevation) at N = 20.
+  2.3 % of q0, exact vs no liquid by 5.0 %; asserted at N = 20: 0.15 % of q0 (the README's
+  bound, margin 1.55, 15 times below the rigid liquid's difference) and 6 % on the elevation
+  (margin 1.6).
 Energy, no damping, no friction, liquid damping 0 (drift = max |E(t) - E(0)| over 10 s
 relative to E(0) - E_rest, the energy above the system at rest; the absolute E holds
 constant offsets of ~1500 J for the cart):
@@ -21,13 +29,18 @@ constant offsets of ~1500 J for the cart):
         N = 80: 0.016 %  (dt / 2 at N = 40: 0.045 %: the spatial error dominates)
     pendulum q0 = 5 deg (0.038 J), flat start, smoothing every 5 steps: N = 20: 0.25 %
         N = 40: 0.045 %. With smoothing off the pendulum breaks down (see below).
-  Asserted: 0.5 %, and less drift at N = 40 than at N = 20.
+  Re-measured: spring-cart 0.24 % (N = 20), 0.017 % (N = 40); pendulum 0.23 % / 0.035 %.
+  Asserted: 0.06 % at N = 40 (the README's bound; margins 3.5 cart, 1.7 pendulum), 0.5 % at
+  N = 20 (margin 2.1), and the drift falling by more than 4x from N = 20 to 40 (second order;
+  measured 14x and 6.6x). Without smoothing, the pendulum over 2 s at N = 20: 2.0e-5.
 Momentum, K = 0, C = 0, liquid damping 0, mode-1 start (20 mm): the centre of mass of cart
 plus liquid, (M + m_l) q + rho E int x (xi - h) dx, must move uniformly. Its largest deviation
 relative to the cart's momentum exchange (max |M (q - v0 t)|, 3.4 kg m):
     v0 = 0, smoothing off: N = 20: 0.17 %, N = 40: 0.046 %;  v0 = 0.1 m/s, smoothing every 5
     steps: N = 20: 0.85 %, N = 40: 0.31 % (the smoothing moves the liquid's centroid a little).
-  Asserted: 0.5 % (v0 = 0, N = 20); 2 % and decreasing with N (v0 = 0.1).
+  Re-measured: v0 = 0: 0.171 % (N = 20), 0.058 % (N = 40); v0 = 0.1: 0.80 % / 0.108 %.
+  Asserted: 0.3 % (v0 = 0, N = 20; the README's bound, margin 1.75); v0 = 0.1: 1.5 % at
+  N = 20 (margin 1.9), 0.2 % at N = 40 (margin 1.85), decreasing with N.
   M q-dd = f_x to round-off (the liquid's f_x is the only horizontal force on the cart).
 Paper pendulum (the bundled demo sloshpin/data/pendulum.toml: -26 deg, level start, pin
 friction, damping 0.15, dt = 0.0037, smoothing every step; elements = 20), 10 s: completes.
@@ -118,9 +131,10 @@ def test_spring_cart_small_amplitude_matches_linear_theory(cart_small):
         err[n] = _err(res, r, 0.002)
         eta = r.elevation([0.0, 1.0])
         elev[n] = np.abs(res.probe_elevation - 0.5 - eta).max() / np.abs(eta).max()
-    assert err[20] < 0.03 and err[40] < 0.03, err
-    assert err[40] < err[20] / 2.5, err             # measured 0.71 % -> 0.18 %
-    assert elev[40] < 0.05 and elev[40] < elev[20], elev
+    # the README's 0.3 % at N = 40 (measured 0.183 %); 1 % at N = 20 (0.707 %)
+    assert err[20] < 0.01 and err[40] < 0.003, err
+    assert err[40] < err[20] / 2.5, err             # second order: measured 3.9x
+    assert elev[40] < 0.05 and elev[40] < elev[20], elev   # measured 3.1 %
 
 
 @pytest.fixture(scope="module")
@@ -133,7 +147,7 @@ def test_pendulum_small_amplitude_matches_linear_theory(pendulum_small):
     res, q0 = pendulum_small, math.radians(1.0)
     assert res.status == "completed"
     r = ct.response(ct.pendulum(g=G, damping=0.15), res.t, [q0], surface="level")
-    assert _err(res, r, q0) < 0.01
+    assert _err(res, r, q0) < 1.5e-3           # the README's 0.15 % (measured 0.097 %, N = 20)
     eta = r.elevation([0.0, 0.098])
     assert np.abs(eta).max() == pytest.approx(0.85e-3, rel=0.01)
     assert np.abs(res.probe_elevation - 0.049 - eta).max() < 0.06 * np.abs(eta).max()
@@ -200,8 +214,9 @@ def test_spring_cart_energy_is_conserved():
         e0 = res.energy[0].sum() - _rest_energy(s, n)
         assert e0 == pytest.approx(0.5 * 20000.0 * 0.02 ** 2, rel=1e-9)   # the spring's 4 J
         drift[n] = _drift(res, _rest_energy(s, n))
-    assert drift[20] < 5e-3 and drift[40] < 5e-3, drift
-    assert drift[40] < drift[20], drift
+    # the README's 0.06 % at N = 40 (measured 0.017 %); 0.5 % at N = 20 (0.24 %)
+    assert drift[20] < 5e-3 and drift[40] < 6e-4, drift
+    assert drift[40] < drift[20] / 4, drift         # second order: measured 14x
 
 
 def test_pendulum_energy_is_conserved():
@@ -211,8 +226,9 @@ def test_pendulum_energy_is_conserved():
         res = _run(s, [math.radians(5.0)], elements=n, smoothing=5)
         assert res.status == "completed", res.message
         drift[n] = _drift(res, _rest_energy(s, n))
-    assert drift[20] < 5e-3 and drift[40] < 5e-3, drift
-    assert drift[40] < drift[20], drift
+    # the README's 0.06 % at N = 40 (measured 0.035 %); 0.5 % at N = 20 (0.23 %)
+    assert drift[20] < 5e-3 and drift[40] < 6e-4, drift
+    assert drift[40] < drift[20] / 4, drift         # second order: measured 6.6x
 
 
 def test_pendulum_energy_without_smoothing():
@@ -220,7 +236,7 @@ def test_pendulum_energy_without_smoothing():
     s = _pendulum(c=0.0, damping=0.0)
     res = _run(s, [math.radians(5.0)], elements=20, smoothing=0, duration=2.0)
     assert res.status == "completed", res.message
-    assert _drift(res, _rest_energy(s, 20)) < 5e-3
+    assert _drift(res, _rest_energy(s, 20)) < 5e-3      # measured 2.0e-5 over 2 s
 
 
 # ------------------------------------------------------------------ momentum
@@ -250,7 +266,7 @@ def test_momentum_of_cart_and_liquid_at_rest_start():
     res = _run(_cart(k=0.0, c=0.0, damping=0.0), [0.0], [0.0], surface="mode1",
                amplitude=0.02, smoothing=0)
     assert res.status == "completed", res.message
-    assert _momentum_check(res, 0.0) < 5e-3
+    assert _momentum_check(res, 0.0) < 3e-3    # the README's 0.3 % (measured 0.171 %, N = 20)
 
 
 def test_momentum_of_cart_and_liquid_moving():
@@ -260,7 +276,8 @@ def test_momentum_of_cart_and_liquid_moving():
         res = _run(s, [0.0], [0.1], surface="mode1", amplitude=0.02, elements=n, smoothing=5)
         assert res.status == "completed", res.message
         dev[n] = _momentum_check(res, 0.1)
-    assert dev[20] < 0.02 and dev[40] < dev[20], dev
+    # measured 0.80 % (N = 20), 0.108 % (N = 40)
+    assert dev[20] < 0.015 and dev[40] < 2e-3 and dev[40] < dev[20], dev
 
 
 def test_uniformly_moving_cart_keeps_a_flat_surface():

@@ -2,24 +2,34 @@
 (M - J^T H J) q-dd = tau - b + J^T Wb, checked against independent computations.
 
 1. Liquid frozen: the coupled q-dd equals Pinocchio's ``aba`` of the model with the liquid
-   appended to the tank frame's parent joint as a rigid body. The appended inertia is built
+   appended to the tank frame's parent joint as a rigid body. This is an IDENTITY (rigid-body
+   dynamics computed two ways: the coupled solve's (M - J^T H J) with H the box's inertia,
+   against Pinocchio's articulated-body algorithm on the augmented model), not an independent
+   check of the liquid model: it checks the coupling's algebra, frames and signs, and says
+   nothing about sloshing. The appended inertia is built
    here from ``pin.Inertia.FromBox`` (a b x E x h box on the tank bottom), not from
    ``Bem2dLiquid.section_inertia`` or ``FrozenLiquid``'s own box. Spring-cart, pendulum and
    example-robot-data's UR5 (tank on tool0, offset and tilted), random q, v, tau, with
-   springs and dampers: agreement to round-off (measured <= 5e-16 relative; asserted 1e-9).
+   springs and dampers: agreement to round-off (re-measured 1.8e-16, 3.8e-16, 5.3e-16
+   relative; asserted 1e-9). "none" against ``aba`` of the URDF alone is the same identity.
 2. Any liquid mode: q-dd and the reported wrench satisfy the structure's own equation
    ``rnea(q, v, q-dd) = tau + passive + J^T W`` (Pinocchio's inverse dynamics, the wrench
    in T's LOCAL frame) to round-off, for a BEM liquid in motion on all three structures.
+   Also an identity (the structure's equation of motion, whatever the wrench), not a check
+   of the wrench itself: tests/test_wrench_kinematics.py checks that.
 3. Initial accelerations with a BEM liquid at rest, flat surface, against linear theory
    (PHYSICS.md sections 3 and 5; tests/coupled_theory.py):
    - spring-cart q-dd(0) = -K q0 / (M + m_0), M + m_0 = 356 + 250 = 606 kg exactly
      (h/b = 1/2: m_0 = m_l / 2). Convergence study, relative error of q-dd(0):
          N = 10: 7.4e-3   N = 20: 2.05e-3   N = 40: 5.7e-4   N = 80: 1.6e-4  (order ~1.85)
-     asserted: 0.5 % (the issue's bound) at N = 20 and 40, and the error falling by > 2.5x
-     from N = 20 to 40. The moment m_y(0) about the bottom centre: S_x U' + h F_x =
-     333.90 N m (S_x = 23.832 kg m from the series of PHYSICS.md 3); BEM 333.25 / 333.69 /
-     333.83 at N = 20 / 40 / 80 (asserted 0.5 %). (tests/coupled_theory.py's liquid_loads
-     gave 412.55 here until it kept S_x for sway-only structures: it is not used for m_y.)
+     re-measured: 2.05e-3 (N = 20), 5.68e-4 (N = 40), 1.57e-4 (N = 80). Asserted, as the
+     README states it: 0.1 % at N = 40 (margin 1.76; the issue's bound was 0.5 %), 0.3 % at
+     N = 20 (margin 1.46), and the error falling by > 2.5x from N = 20 to 40 (measured
+     3.6: order 1.85, second order expected). The moment m_y(0) about the bottom centre:
+     S_x U' + h F_x = 333.90 N m (S_x = 23.832 kg m from the series of PHYSICS.md 3); BEM
+     333.25 / 333.69 / 333.83 at N = 20 / 40 / 80 (asserted 0.5 %). (tests/coupled_theory.py's
+     liquid_loads gave 412.55 here until it kept S_x for sway-only structures: it is not used
+     for m_y.)
    - models "frozen" and "none": -K q0 / (M + m_l) and -K q0 / M exactly.
    - pendulum at 1 deg, flat and level surface, against ``ct.initial_acceleration``:
      flat 3.3e-5 / 4.7e-5 / 5.0e-5, level 6.2e-4 / 1.3e-4 / 8e-6 at N = 20 / 40 / 80
@@ -144,6 +154,8 @@ def test_liquid_inertia_of_a_tilted_surface():
 
 @pytest.mark.parametrize("name", ["cart", "pendulum", "ur5"])
 def test_frozen_liquid_equals_aba_with_the_liquid_appended(systems, name):
+    """An identity (rigid-body dynamics two ways), not an independent check: see the
+    module docstring, item 1. Measured <= 5.3e-16 relative; asserted 1e-9 (round-off)."""
     s = systems[name]
     liq = FrozenLiquid(s.tank, s.liquid, G)
     model, data = _with_rigid_liquid(s)
@@ -160,6 +172,7 @@ def test_frozen_liquid_equals_aba_with_the_liquid_appended(systems, name):
 
 @pytest.mark.parametrize("name", ["cart", "pendulum", "ur5"])
 def test_liquid_removed_equals_aba_of_the_urdf(systems, name):
+    """An identity: with no liquid the coupled solve is Pinocchio's aba of the URDF."""
     s = systems[name]
     liq = NoLiquid(s.tank, s.liquid, G)
     gravity_before = np.array(s.model.gravity.linear)
@@ -189,6 +202,8 @@ def _bem_state(cm, q, v, surface="mode", amplitude=0.0):
 
 @pytest.mark.parametrize("name", ["cart", "pendulum", "ur5"])
 def test_bem_qdd_and_wrench_satisfy_the_structure_equation(systems, name):
+    """An identity (the structure's equation of motion holds for whatever wrench the liquid
+    reports): the module docstring, item 2."""
     s = systems[name]
     model = pin.Model(s.model)
     model.gravity = pin.Motion(np.array([0.0, 0.0, -G]), np.zeros(3))
@@ -232,7 +247,8 @@ def test_spring_cart_initial_acceleration_uses_m_plus_m0(cart_t0):
     a_ct = ct.initial_acceleration(ct.spring_cart(g=G), [0.1])[0]
     assert a_ct == pytest.approx(expected, rel=2e-5)
     err = {n: abs(st.qdd[0] / expected - 1.0) for n, st in cart_t0.items()}
-    assert err[20] < 5e-3 and err[40] < 5e-3, err
+    # the README's 0.1 % at N = 40 (measured 5.7e-4, margin 1.76); 0.3 % at N = 20 (2.05e-3)
+    assert err[20] < 3e-3 and err[40] < 1e-3, err
     assert err[40] < err[20] / 2.5, err       # measured ratio 3.6 (order ~1.85)
 
 

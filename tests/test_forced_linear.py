@@ -2,8 +2,7 @@
 
 Fig. 5 tank (b = 1, h = 0.5, E = 1, rho = 1000, g = 9.8, damping 0.05, so mu = 0.1 omega_1),
 flat surface, liquid moving with the tank at t = 0 (so e_n = e_n' = 0; the "rest" start
-below too), default numerics
-(elements 40, dt = T_1/100, smoothing every 10 steps), 6 s.
+below too), default numerics (elements 40, dt = T_1/50, smoothing every 5 steps), 6 s.
 
 * sway x(t) = A sin(2 pi t / T_p), A = 1 mm, T_p = 1.6 s;
 * pitch about the tank origin, theta_code(t) = A sin(2 pi t / T_p), A = 0.002 rad: the linear
@@ -51,8 +50,18 @@ Slower than the with-tank start because the impulsive start excites every mode
 (e_n'(0) ~ 1/n) and is singular at the walls (the whole surface, walls included, is off by
 3.1 % at N = 40 just after the start, so only the probe and the loads are checked there).
 
-Tolerances: elevation 3 % of the peak (the issue's criterion; margin 5.5 at N = 40 with-tank,
-about 2 for the rest start), loads 1 % of the peak (margin 10, and 3.5 for the rest start).
+Re-measured at the defaults (N = 40, dt = T_1/50, smoothing every 5 steps), max error / peak:
+
+                    probe    surface   f_x      m_y
+    sway            0.55 %   0.67 %    0.10 %   0.11 %
+    pitch           0.35 %   0.45 %    0.09 %   0.09 %
+    sway, rest      1.54 %   -         0.28 %   0.31 %
+    pitch, rest     1.23 %   -         0.18 %   0.19 %
+
+Tolerances (the README's bounds, inside the issue's 3 % elevation / 1 % loads): with-tank
+start, elevation at the probe and over the whole surface 1 % of the peak (margins 1.8 and 1.5
+for sway, 2.9 and 2.2 for pitch), loads 0.2 % (margin 1.8); rest start, elevation 3 % (margin
+1.9), loads 0.5 % (margin 1.6).
 
 Static tilt (a tank held at theta = 0.1 and -0.25 rad with a level surface): exact
 hydrostatic equilibrium, so the surface stays put (1e-10 m) and the wrench is the weight in
@@ -115,6 +124,14 @@ def case(request):
     return f"{axis} ({velocity})", res, lin
 
 
+#: (elevation, loads) bounds, fractions of the linear signal's peak (module docstring)
+TOLERANCE = {"with-tank": (0.01, 0.002), "rest": (0.03, 0.005)}
+
+
+def tolerance(label):
+    return TOLERANCE["rest" if label.endswith("(rest)") else "with-tank"]
+
+
 def rel_max(a, b):
     return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
 
@@ -125,9 +142,10 @@ def test_probe_elevation_matches_linear_modal_solution(case):
     got = res.probe_elevation[:, 0] - H
     err = rel_max(got, eta)
     i = int(np.argmax(np.abs(got - eta)))
-    assert err < 0.03, (f"{axis}: probe elevation differs from linear theory by {err:.2%} of "
-                        f"its peak {np.max(np.abs(eta)):.3e} m (worst at t = {res.t[i]:.2f} s: "
-                        f"{got[i]:.4e} vs {eta[i]:.4e} m)")
+    limit = tolerance(axis)[0]
+    assert err < limit, (f"{axis}: probe elevation differs from linear theory by {err:.2%} of "
+                         f"its peak {np.max(np.abs(eta)):.3e} m (worst at t = {res.t[i]:.2f} s: "
+                         f"{got[i]:.4e} vs {eta[i]:.4e} m; limit {limit:.1%})")
     # the response is not trivially small: mode 1 is driven near resonance
     assert np.max(np.abs(eta)) > 1e-3
 
@@ -140,7 +158,7 @@ def test_whole_surface_matches_linear_solution(axis, amplitude):
     res, lin = forced(axis, amplitude)
     eta = lin.elevation(res.surface_x)
     err = rel_max(res.surface_elevation - H, eta)
-    assert err < 0.03, f"{axis}: surface differs from linear theory by {err:.2%} of the peak"
+    assert err < 0.01, f"{axis}: surface differs from linear theory by {err:.2%} of the peak"
 
 
 @pytest.mark.parametrize("column,name", [(0, "f_x"), (4, "m_y")])
@@ -150,9 +168,10 @@ def test_loads_match_linear_formula(case, column, name):
     got = res.wrench[:, column]
     err = rel_max(got, want)
     i = int(np.argmax(np.abs(got - want)))
-    assert err < 0.01, (f"{axis}: {name} differs from the linear load formula by {err:.2%} of "
-                        f"its peak {np.max(np.abs(want)):.3f} (t = {res.t[i]:.2f} s: "
-                        f"{got[i]:.4f} vs {want[i]:.4f})")
+    limit = tolerance(axis)[1]
+    assert err < limit, (f"{axis}: {name} differs from the linear load formula by {err:.2%} of "
+                         f"its peak {np.max(np.abs(want)):.3f} (t = {res.t[i]:.2f} s: "
+                         f"{got[i]:.4f} vs {want[i]:.4f}; limit {limit:.1%})")
 
 
 def test_vertical_force_is_the_weight(case):

@@ -16,9 +16,12 @@ Convergence study (rk4, dt = T_1/100; relative period error T/T_exact - 1):
     0.25   3      -0.90 %     -0.23 %     -0.056 %    1.96 2.05
 
 The time step does not matter at this level (RK4 phase error ~ (omega dt)^4 / 120 ~ 1e-6 for
-mode 1). At the default N = 40 the worst error is 0.23 % (mode 3), so the issue's 0.5 % holds
-with a margin of 2.2; the test also asserts the observed 2nd-order convergence of the mode-3
-period from N = 20 to 40 (order >= 1.7).
+mode 1). Re-measured at the defaults (N = 40, dt = T_1/50): -0.028 % and -0.042 % (mode 1,
+h/b = 0.5 and 0.25), -0.224 % and -0.230 % (mode 3); mode 3 at N = 20 (h/b = 0.5) -0.87 %,
+order 1.96. Asserted, as the README states them: mode 1 within 0.06 % (margins 2.1 and 1.4),
+mode 3 within 0.3 % (margins 1.34 and 1.30), both well inside the issue's 0.5 %; and the
+second-order convergence of the mode-3 period from N = 20 to 40 (order >= 1.7). The fit is
+deterministic (no random input), so a margin of 1.3 is a margin, not a hope.
 
 Damping (damping = zeta = 0.05, so mu = 2 zeta omega_1 for every mode, decay rate mu / 2):
 fitting a e^{-s t} cos(w_d t + p) to the modal amplitude (mode 1 over four periods, mode 3
@@ -75,8 +78,11 @@ def periods():
 def test_period_matches_dispersion_relation(periods, hb, mode):
     period, exact, a = periods[hb, mode]
     err = period / exact - 1
-    assert abs(err) < 5e-3, (f"h/b = {hb}, mode {mode}: period {period:.6f} s, exact "
-                             f"{exact:.6f} s, error {err:+.3%} (limit 0.5 %)")
+    # the README's bounds: mode 1 0.06 % (measured 0.028 %, 0.042 %), mode 3 0.3 % (0.224 %,
+    # 0.230 %)
+    limit = 6e-4 if mode == 1 else 3e-3
+    assert abs(err) < limit, (f"h/b = {hb}, mode {mode}: period {period:.6f} s, exact "
+                              f"{exact:.6f} s, error {err:+.3%} (limit {limit:.2%})")
     amp0 = 1e-3 * hb * B
     assert abs(a[0] / amp0 - 1) < 1e-9, "the mode-n start is +amplitude at the left wall"
     # linear, undamped: the amplitude neither grows nor decays
@@ -91,6 +97,7 @@ def test_period_converges_at_second_order(periods):
     period40, exact, _ = periods[0.5, 3]
     e20, e40 = abs(period20 / exact - 1), abs(period40 / exact - 1)
     order = math.log2(e20 / e40)
+    # second order; measured 1.96
     assert order > 1.7, (f"mode-3 period errors {e20:.3e} (N=20), {e40:.3e} (N=40): "
                          f"order {order:.2f}")
 

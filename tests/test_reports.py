@@ -12,6 +12,10 @@ reference to RK4's error (about 1e-8 rad), so the tank's motion is known in clos
   rms(a_x), L = b / 2;
 - moving shoulder_lift, elbow and wrist_1 keeps the motion in T's x-z plane: the error is
   round-off.
+
+Measured: the pan's report is 5.9e-8 off the closed form (the servo's tracking error, 5e-10
+rad); asserted 1e-6 (the README's bound). The in-plane motion reports 3.2e-10; asserted 1e-8
+(the README's bound).
 """
 
 from __future__ import annotations
@@ -62,9 +66,10 @@ def test_pan_alone_matches_the_closed_form(ur5):
     inside = math.sqrt(np.mean(a_x ** 2))
     expected = math.sqrt(np.mean(a_y ** 2 + (half * a_ref[:, 0]) ** 2)) / inside
     pm = res.summary["planar_motion"]
-    assert res.summary["planar_motion_error"] == pytest.approx(expected, rel=1e-4)
-    assert pm["rms_in_plane"] == pytest.approx(inside, rel=1e-4)
-    assert pm["max_out_of_plane_omega"] == pytest.approx(15 / 8 * dtheta / 0.8, rel=1e-4)
+    # measured 5.9e-8, 2.8e-8, 3.7e-9 relative (RK4's tracking error of the servo)
+    assert res.summary["planar_motion_error"] == pytest.approx(expected, rel=1e-6)
+    assert pm["rms_in_plane"] == pytest.approx(inside, rel=1e-6)
+    assert pm["max_out_of_plane_omega"] == pytest.approx(15 / 8 * dtheta / 0.8, rel=1e-6)
     assert pm["max_out_of_plane_tilt_deg"] < 1e-6          # a pan does not roll the tank
 
 
@@ -73,7 +78,7 @@ def test_motion_in_the_tank_plane_is_planar(ur5):
     res, _ = _run(ur5, q1)
     pm = res.summary["planar_motion"]
     assert pm["rms_in_plane"] > 0.5                          # m/s^2: a real move
-    assert res.summary["planar_motion_error"] < 1e-6
+    assert res.summary["planar_motion_error"] < 1e-8          # measured 3.2e-10
     assert pm["max_out_of_plane_tilt_deg"] < 1e-6
 
 

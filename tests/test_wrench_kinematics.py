@@ -6,15 +6,17 @@ Pinocchio's frame Jacobian and drift. Here the same liquid model is driven inste
 pose differentiated numerically along q(t) = q + v t + qdd t^2 / 2 (positions only, from
 ``framesForwardKinematics``; five-point stencils, truncation error O(h^4)), at rotating,
 accelerating states. Using the spatial instead of the classical drift, or a sign slip in the
-angular velocity, moves the wrench by about 1 N here, against a 1e-6 N tolerance.
+angular velocity, moves the wrench by about 1 N here, against a 1e-6 N tolerance (the
+README's bound). Measured: 7.9e-10 N (UR5) and 1.4e-11 N (pendulum), of wrenches of 3 to 5 N.
 
 (b) psi = dPhi/dt at fixed tank coordinates solves its own boundary-value problem in the
 BEM (with one column per acceleration component). At the bottom nodes, which do not move in
 the tank frame, it must equal the time derivative of the BEM's Phi there, taken by finite
 differences of states advanced with the model's own rates. The two are discrete solutions of
 different problems, so they agree to the discretisation error, which must fall under
-refinement (second order expected; at least 2.5x from N = 16 to 32). Measured: they agree
-to 2e-7 of |psi| already at N = 16.
+refinement (second order expected). Measured: 1.9e-7 of |psi| at N = 16, 4.5e-8 at N = 32
+(4.3x: order 2.1). Asserted, as the README states it: 5e-7 at N = 16 (margin 2.6), 1e-7 at
+N = 32 (margin 2.2), and more than 3x from N = 16 to 32 (order > 1.6).
 """
 
 from __future__ import annotations
@@ -96,7 +98,8 @@ def test_coupled_wrench_matches_differentiated_tank_pose(name):
     np.testing.assert_allclose(kin.omega, fs.kinematics.omega, atol=1e-9)
     np.testing.assert_allclose(acc, stage.acceleration, atol=1e-7)
     ev = liquid.evaluate(state, kin, wrench=True)
-    # FD truncation and round-off: about 1e-8 N here; 1e-6 N leaves a margin of 100
+    # FD truncation and round-off: measured 7.9e-10 N (UR5), 1.4e-11 N (pendulum); 1e-6 N
+    # leaves a margin of 1000, against the ~1 N of a wrong drift or sign
     np.testing.assert_allclose(stage.wrench, ev.wrench(acc), atol=1e-6)
     np.testing.assert_allclose(stage.liquid_rates, ev.rates, atol=1e-8)
 
@@ -142,5 +145,5 @@ def _psi_error(elements: int) -> float:
 def test_psi_is_the_time_derivative_of_phi_at_the_bottom():
     coarse, fine = _psi_error(16), _psi_error(32)
     # measured: 1.9e-7 (N = 16), 4.5e-8 (N = 32), 1.5e-8 (N = 64; the differences' noise)
-    assert fine < 1e-5, (coarse, fine)
-    assert coarse / fine > 2.5, (coarse, fine)
+    assert coarse < 5e-7 and fine < 1e-7, (coarse, fine)
+    assert coarse / fine > 3.0, (coarse, fine)            # second order: measured 4.3x

@@ -272,6 +272,11 @@ def structure_info(system: System) -> StructureInfo:
             cfg_u += ["m"] * 3 + ["-"] * 4
             dof += [f"{name}.{c}" for c in ("vx", "vy", "vz", "wx", "wy", "wz")]
             dof_u += ["m"] * 3 + ["rad"] * 3
+        elif jm.nq == 4 and jm.nv == 3:  # planar
+            cfg += [f"{name}.{c}" for c in ("x", "y", "cos", "sin")]
+            cfg_u += ["m", "m", "-", "-"]
+            dof += [f"{name}.{c}" for c in ("vx", "vy", "wz")]
+            dof_u += ["m", "m", "rad"]
         else:
             cfg += [f"{name}[{i}]" for i in range(jm.nq)]
             cfg_u += ["-"] * jm.nq
