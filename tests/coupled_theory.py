@@ -893,7 +893,7 @@ def forced_wall_elevation(system, res, g: float = G, initial_tilt: float = 0.0):
         acc = pin.getFrameClassicalAcceleration(model, data, o, pin.LOCAL)
         g_t = data.oMf[o].rotation.T @ np.array([0.0, 0.0, -g])
         u[k] = g_t[0] - acc.linear[0], acc.angular[1]
-    lq = equivalent_model(width, fill, depth, density, g, n_modes=20)
+    lq = equivalent_model(width, fill, depth, density, g, n_modes=200)
     mu, n = lq.mu(damping), lq.n_modes
     a_mat = np.block([[np.zeros((n, n)), np.eye(n)],
                       [-np.diag(lq.omega ** 2), -mu * np.eye(n)]])

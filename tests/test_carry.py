@@ -148,16 +148,16 @@ def _small_carry(sc, scale):
 def test_small_ur5_carry_follows_linear_theory(ur5_carry):
     """The same carry at 5 % of its size: about 1.3 mm at the walls (k A = 0.02).
 
-    Measured, max |BEM - linear| / peak, at 5 %, 2.5 % and 1.25 % of the size: 2.21 %,
-    1.52 %, 1.17 % (N = 40, dt = 0.02 s). At 5 %: 2.15 % at N = 80, 2.16 % at dt = 0.01 and
-    0.005 s, 2.07 % with samples every 5 ms: time step and sampling do not matter. The
-    differences 0.69 % and 0.35 % halve with the amplitude: that part, 1.4 % at 5 %, is the
-    nonlinearity, first order in k A; what is left when it is extrapolated away, about 0.8 %,
-    does not depend on the amplitude: the discretisation at N = 40 (3.3 % at N = 20) and the
-    truncation of the oracle's wall series at 20 odd modes (about 0.4 %: with 200 modes the
-    three errors are 1.82 %, 1.07 %, 0.84 %).
-    Asserted: 3 % at 5 % of the size (the README's bound, margin 1.36), and the differences
-    between the sizes halving (ratio 2 for a first-order term; measured 1.98), within 1.5 to 3.
+    Measured, max |BEM - linear| / peak, at 5 %, 2.5 % and 1.25 % of the size: 1.82 %,
+    1.07 %, 0.84 % (N = 40, dt = 0.02 s; the oracle's wall series at 200 odd modes: at 20
+    modes its truncation added about 0.4 %: 2.21 %, 1.52 %, 1.17 %). At 5 % the time step and
+    the sampling do not matter (2.16 % at dt = 0.01 and 0.005 s with 20 modes). The error
+    falls with the amplitude faster than linearly (differences 0.75 % and 0.23 %: first and
+    second order in k A, the nonlinearity) onto a floor of about 0.7 % that does not depend on
+    it: the discretisation at N = 40.
+    Asserted: 3 % at 5 % of the size (the README's bound, margin 1.6), the error falling with
+    the amplitude, and its differences at least halving (ratio > 1.5: first order or faster;
+    measured 3.2).
     """
     sc, _, _ = ur5_carry
     (peak, e1), (peak2, e2), (peak3, e3) = (_small_carry(sc, s) for s in (0.05, 0.025, 0.0125))
@@ -166,7 +166,7 @@ def test_small_ur5_carry_follows_linear_theory(ur5_carry):
                                                                                 rel=0.01)
     assert e1 < 0.03, (e1, e2, e3)
     assert e1 > e2 > e3, (e1, e2, e3)
-    assert 1.5 < (e1 - e2) / (e2 - e3) < 3.0, (e1, e2, e3)
+    assert (e1 - e2) / (e2 - e3) > 1.5, (e1, e2, e3)
 
 
 def _planar_error_of_reference(system, reference, t):

@@ -276,7 +276,7 @@ def test_ur5_pan_spin(oracle):
     the URDF directly), within 5 % of their peak (1.47 mm); the symmetric part, raised by
     the spin's own centrifugal force, against the paraboloid Omega^2 b^2 / (12 g) at the walls
     (mean over the last 2 s, within 5 %); the mean pan rate over the last 2 s within 1 % of
-    the initial. Measured: 1.7 %, 0.6 %, and the pan rate 0.05 % off.
+    the initial. Measured: 1.2 %, 0.6 %, and the pan rate 0.05 % off.
     This test found that the 2D liquid missed the in-plane part -omega_z v_y of T's
     acceleration and the centrifugal force of the rotation about T's z (the surface stayed
     level: 83 % off, and the free pan sped up by 4.0 %); both are now body forces of the
