@@ -63,6 +63,15 @@ def study(tank, liquid, motion, duration, elements, dts, label):
 
 
 def _errors(runs, levels, tank, name):
+    # a run that broke down is no level of a refinement study: report it and leave it out
+    kept = [(r, lev) for r, lev in zip(runs, levels, strict=True) if r.status == "completed"]
+    for r, lev in zip(runs, levels, strict=True):
+        if r.status != "completed":
+            print(f"   {name} = {lev}: left out of the study ({r.status}: {r.message})")
+    if len(kept) < 2:
+        print("   fewer than two completed runs: no errors to report")
+        return
+    runs, levels = [r for r, _ in kept], [lev for _, lev in kept]
     # every run of a study samples at the same times (checked), so they compare directly
     n = min(r.t.size for r in runs)
     for r in runs:
