@@ -20,6 +20,13 @@ from ..settings import Initial
 from .base import Evaluation, LiquidModel, TankKinematics
 
 
+def cross3(a, b) -> np.ndarray:
+    """a x b for 3-vectors (np.cross costs 15 us a call; this, 1)."""
+    a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
+    b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def skew(r: np.ndarray) -> np.ndarray:
     """[r]x, so that skew(r) @ u = r x u."""
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
@@ -38,15 +45,21 @@ def spatial_inertia(mass: float, com: np.ndarray, inertia_com: np.ndarray) -> np
 
 def cross_force(v: np.ndarray, f: np.ndarray) -> np.ndarray:
     """v x* f for a spatial velocity v and a spatial force f, shape (6,)."""
-    return np.concatenate([np.cross(v[3:], f[:3]),
-                           np.cross(v[:3], f[:3]) + np.cross(v[3:], f[3:])])
+    return np.concatenate([cross3(v[3:], f[:3]),
+                           cross3(v[:3], f[:3]) + cross3(v[3:], f[3:])])
 
 
 def rigid_wrench(i6: np.ndarray, kin: TankKinematics) -> tuple[np.ndarray, np.ndarray]:
     """(W0, H) of a rigid body of spatial inertia ``i6`` carried by the tank."""
     v = kin.spatial_velocity
-    bias = np.concatenate([np.cross(kin.omega, kin.velocity) + kin.gravity, np.zeros(3)])
-    return i6 @ bias - cross_force(v, i6 @ v), -i6
+    return i6 @ frame_bias(kin) - cross_force(v, i6 @ v), -i6
+
+
+def frame_bias(kin: TankKinematics) -> np.ndarray:
+    """(omega x v_O + g, 0), shape (6,): what a_s - (g, 0) lacks of the classical a."""
+    out = np.zeros(6)
+    out[:3] = cross3(kin.omega, kin.velocity) + kin.gravity
+    return out
 
 
 def box_inertia(tank: Tank, liquid: Liquid) -> np.ndarray:

@@ -31,18 +31,18 @@ from ...errors import Breakdown, InputError
 from ...params import Liquid, Tank
 from ...settings import MAX_ELEMENTS, Initial
 from ..base import Evaluation, LiquidModel, Report, TankKinematics
-from ..rigid import rigid_wrench, spatial_inertia
+from ..rigid import frame_bias, rigid_wrench, spatial_inertia
 from .bem import MixedProblem, assemble, solve_neumann
 from .mesh import TankMesh
 from .surface import derivative_matrix, mode_shape, smoothing_matrix, trapezoid_weights
 
 IN_PLANE = np.array([0, 2, 4])  # (f_x, f_z, m_y) / (a_x, a_z, alpha_y) in a 6-vector
+OUT_OF_PLANE = np.array([1, 3, 5])
+_IP_IP = np.ix_(IN_PLANE, IN_PLANE)
+_IP_OOP = np.ix_(IN_PLANE, OUT_OF_PLANE)
 MAX_WALL_ELEMENTS = 4000  # per wall; more would take gigabytes for the BEM matrix
 # still depth over width: outside, the elements' aspect ratios (thousands) wreck the BEM
 MIN_ASPECT, MAX_ASPECT = 0.01, 100.0
-# 3-point Gauss-Legendre on [0, 1]: exact for the cubic moments of the liquid's section
-_GX, _GW = np.polynomial.legendre.leggauss(3)
-_GAUSS_S, _GAUSS_W = 0.5 * (1.0 + _GX), 0.5 * _GW
 
 
 @dataclass(frozen=True)
@@ -192,6 +192,14 @@ class Bem2dLiquid(LiquidModel):
         self._wall_pts = topo.slot_point[m.wall_slots]
         self._surface_points = np.arange(self.x.size)
         self._dx = np.diff(self.x)
+        # int x xi dx and int x^2 xi dx over the piecewise-linear surface, as weights on xi
+        x0, x1, dx = self.x[:-1], self.x[1:], self._dx
+        self._mom_x = np.zeros(self.x.size)
+        self._mom_x[:-1] += dx * (2 * x0 + x1) / 6.0
+        self._mom_x[1:] += dx * (x0 + 2 * x1) / 6.0
+        self._mom_xx = np.zeros(self.x.size)
+        self._mom_xx[:-1] += dx * (3 * x0 * x0 + 2 * x0 * x1 + x1 * x1) / 12.0
+        self._mom_xx[1:] += dx * (x0 * x0 + 2 * x0 * x1 + 3 * x1 * x1) / 12.0
         # d/ds along each wall side as fixed matrices: the side walls' nodes sit at fixed
         # fractions of the wetted height, so d/dz there is (d/dfrac) / xi_wall
         eye_w = np.eye(m.n_wall + 1)
@@ -327,14 +335,12 @@ class Bem2dLiquid(LiquidModel):
             i6 = self.section_inertia(self.split(state)[0])
             w0, h6 = rigid_wrench(i6, kin)
             # the in-plane rows keep the rigid coupling to the out-of-plane accelerations
-            # (and gravity's out-of-plane part) but take the BEM's own in-plane response
-            oop = np.array([1, 3, 5])
-            bias = np.concatenate([np.cross(kin.omega, kin.velocity) + kin.gravity,
-                                   np.zeros(3)])
+            # (and gravity's out-of-plane part) but take the BEM's own in-plane response;
             # the BEM's w0 + h a' is for the planar frame's acceleration a' = a - extra
             extra = np.array([plane.extra[0], plane.extra[1], 0.0])
-            w0[IN_PLANE] = ev.w0 - ev.h @ extra + i6[np.ix_(IN_PLANE, oop)] @ bias[oop]
-            h6[np.ix_(IN_PLANE, IN_PLANE)] = ev.h
+            w0[IN_PLANE] = (ev.w0 - ev.h @ extra
+                            + i6[_IP_OOP] @ frame_bias(kin)[OUT_OF_PLANE])
+            h6[_IP_IP] = ev.h
             out.w0, out.h = w0, h6
         return out
 
@@ -511,18 +517,23 @@ class Bem2dLiquid(LiquidModel):
     # ------------------------------------------------------------------ protocol
     def section_inertia(self, xi: np.ndarray) -> np.ndarray:
         """Spatial inertia (6 x 6, about T's origin) of the liquid at its current shape as
-        a rigid body: the section z <= xi(x), extruded over the depth E (centred on y = 0)."""
+        a rigid body: the section z <= xi(x), extruded over the depth E (centred on y = 0).
+
+        The moments of the region under the polygon are exact: per segment, x and xi are
+        linear, so int x^k xi^m dx has a closed form (precomputed where it is linear in xi).
+        """
         rho_e = self.liquid.density * self.tank.depth
-        x = self.x
-        # exact moments of the region under the polygon (the integrands are cubic)
-        x0, x1 = x[:-1, None], x[1:, None]
-        xs = x0 + (x1 - x0) * _GAUSS_S
-        zs = xi[:-1, None] + (xi[1:, None] - xi[:-1, None]) * _GAUSS_S
-        w = (x1 - x0) * _GAUSS_W
-        area = np.sum(w * zs)
-        sx, sz = np.sum(w * xs * zs), np.sum(w * zs * zs / 2)
-        ixx, izz = np.sum(w * xs * xs * zs), np.sum(w * zs ** 3 / 3)
-        ixz = np.sum(w * xs * zs ** 2 / 2)
+        a, b = xi[:-1], xi[1:]
+        d = self._dx
+        area = float(self.weights @ xi)
+        sx = float(self._mom_x @ xi)                                   # int x xi
+        ixx = float(self._mom_xx @ xi)                                 # int x^2 xi
+        sq = a * a + a * b + b * b
+        sz = float(d @ sq) / 6.0                                       # int xi^2 / 2
+        izz = float(d @ ((a + b) * (a * a + b * b))) / 12.0            # int xi^3 / 3
+        x0, x1 = self.x[:-1], self.x[1:]
+        ixz = float(d @ (x0 * (3 * a * a + 2 * a * b + b * b)          # int x xi^2 / 2
+                         + x1 * (a * a + 2 * a * b + 3 * b * b))) / 24.0
         mass = rho_e * area
         c = np.array([sx / area, 0.0, sz / area])
         # second moments about the centre of mass; y spread uniformly over the depth
