@@ -590,17 +590,23 @@ def gravity_torque(model: pin.Model, q) -> np.ndarray:
                                                   np.asarray(q, float)))
 
 
-def gravity_hessian(model: pin.Model, q, step: float = 1e-6) -> np.ndarray:
-    """The Hessian of the potential energy, d g / dq, by central differences of g(q) (q and v
-    alike: revolute and prismatic joints), symmetrised. Truncation error ~ step^2 |g'''|."""
+def _symmetric_jacobian(gradient, q, step: float) -> np.ndarray:
+    """d gradient / dq by central differences (q and v alike: revolute and prismatic
+    joints), symmetrised: the Hessian of the function whose gradient is given. Truncation
+    error ~ step^2 times the gradient's third derivative."""
     q = np.asarray(q, float)
     n = q.size
     hess = np.zeros((n, n))
     for i in range(n):
         dq = np.zeros(n)
         dq[i] = step
-        hess[:, i] = (gravity_torque(model, q + dq) - gravity_torque(model, q - dq)) / (2 * step)
+        hess[:, i] = (gradient(q + dq) - gradient(q - dq)) / (2 * step)
     return 0.5 * (hess + hess.T)
+
+
+def gravity_hessian(model: pin.Model, q, step: float = 1e-6) -> np.ndarray:
+    """The Hessian of the potential energy, d g / dq, from g(q) (``gravity_torque``)."""
+    return _symmetric_jacobian(lambda x: gravity_torque(model, x), q, step)
 
 
 def frame_jacobian(model: pin.Model, frame: int, q, ref=pin.LOCAL) -> np.ndarray:
@@ -611,18 +617,10 @@ def frame_jacobian(model: pin.Model, frame: int, q, ref=pin.LOCAL) -> np.ndarray
 
 
 def height_hessian(model: pin.Model, frame: int, q, step: float = 1e-6) -> np.ndarray:
-    """The Hessian of the frame origin's world height, by central differences of the z row of
-    its LOCAL_WORLD_ALIGNED Jacobian (the analytic gradient), symmetrised."""
-    q = np.asarray(q, float)
-    n = q.size
-    hess = np.zeros((n, n))
-    for i in range(n):
-        dq = np.zeros(n)
-        dq[i] = step
-        up = frame_jacobian(model, frame, q + dq, pin.LOCAL_WORLD_ALIGNED)[2]
-        down = frame_jacobian(model, frame, q - dq, pin.LOCAL_WORLD_ALIGNED)[2]
-        hess[:, i] = (up - down) / (2 * step)
-    return 0.5 * (hess + hess.T)
+    """The Hessian of the frame origin's world height, from the z row of its
+    LOCAL_WORLD_ALIGNED Jacobian (the analytic gradient)."""
+    return _symmetric_jacobian(
+        lambda x: frame_jacobian(model, frame, x, pin.LOCAL_WORLD_ALIGNED)[2], q, step)
 
 
 def urdf_structure(ut: UrdfTank, q0, K=None, C=None, step: float = 1e-6) -> LinearStructure:
