@@ -104,3 +104,22 @@ def test_python_m_from_the_folder_that_holds_a_clone(tmp_path):
 def test_a_demo_runs_as_its_file(tmp_path):
     assert demo_path("sway").is_file()
     assert (ROOT / "demos" / "sway.toml").read_text() == demo_path("sway").read_text()
+
+
+def test_a_breakdown_from_an_unstable_step_says_so():
+    """RK4 is stable for omega dt < 2.83; the mesh's fastest wave has omega^2 = g pi N / b.
+    At N = 80 in a 1 m tank that limits dt to 0.057 s: 0.15 s blows up (whatever the surface
+    then does), 0.05 s does not."""
+    tank, liquid = sloshpin.Tank(1.0, 1.0, 1.0, 0.5), sloshpin.Liquid()
+    initial = sloshpin.Initial(surface="mode1", surface_amplitude=0.01)
+
+    def run(dt):
+        sim = sloshpin.Simulation(duration=3.0, dt=dt, elements=80, smoothing_every=0)
+        return sloshpin.run_prescribed(tank, liquid, None, initial, sim, progress=False)
+
+    bad = run(0.15)
+    assert bad.status == "breakdown"
+    assert "beyond RK4's stability limit" in bad.breakdown.reason
+    assert "simulation.dt" in bad.message
+    good = run(0.05)
+    assert good.status == "completed", good.message

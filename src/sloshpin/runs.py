@@ -77,6 +77,24 @@ def _progress(total: float, enabled: bool):
                 bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}<{remaining}]")
 
 
+RK4_LIMIT = 2.83  # |omega dt| beyond which classical RK4 amplifies an oscillation
+
+
+def _blame_the_step(outcome: Outcome, liquid: LiquidModel, sim: Simulation,
+                    dt: float) -> Outcome:
+    """A breakdown with a step beyond RK4's stability limit says so: the blow-up is then
+    most likely numerical, whatever the surface did when it came."""
+    limit = 0.5 * RK4_LIMIT * liquid.stable_step()  # stable_step is 2 / omega_max
+    if outcome.breakdown is None or sim.method != "rk4" or dt <= limit:
+        return outcome
+    b = outcome.breakdown
+    reason = (f"{b.reason}; but simulation.dt = {dt:.3g} s is beyond RK4's stability limit "
+              f"for this mesh ({limit:.3g} s at simulation.elements = {sim.elements}), so the "
+              f"blow-up is most likely numerical: a smaller simulation.dt will tell")
+    nb = Breakdown(b.t, reason)
+    return Outcome(outcome.status, nb, nb.message, outcome.t)
+
+
 def _integrate(problem, liquid: LiquidModel, sim: Simulation, y0: np.ndarray, dt: float,
                n_steps: int, every: int, progress: bool, callback
                ) -> tuple[Samples, Outcome, float]:
@@ -91,7 +109,7 @@ def _integrate(problem, liquid: LiquidModel, sim: Simulation, y0: np.ndarray, dt
                             rtol=sim.tolerance, atol=sim.tolerance * liquid.tank.fill,
                             smoothing_every=sim.smoothing_every, samples=samples,
                             bar=_progress(sim.duration, progress), callback=callback)
-    return samples, outcome, time.perf_counter() - wall0
+    return samples, _blame_the_step(outcome, liquid, sim, dt), time.perf_counter() - wall0
 
 
 def _stack(samples: Samples, key: str, width: tuple[int, ...]) -> np.ndarray:
