@@ -79,10 +79,10 @@ def test_pd_with_gravity_compensation_holds_the_target():
 
 
 @pytest.mark.parametrize("controller, match", [
-    (lambda: sloshpin.JointPD([1.0, 2.0], [1.0]), r"controller\.kp must have 1 or 1 values"),
+    (lambda: sloshpin.JointPD([1.0, 2.0], [1.0]), r"controller\.kp must have 1 value \(one"),
     (lambda: sloshpin.ComputedTorque([1.0], [1.0, 2.0, 3.0]),
-     r"controller\.kd must have 1 or 1 values"),
-    (lambda: sloshpin.ConstantTorque((1.0, 2.0)), r"controller\.torque must have 1 values"),
+     r"controller\.kd must have 1 value \(one per degree"),
+    (lambda: sloshpin.ConstantTorque((1.0, 2.0)), r"controller\.torque must have 1 value \("),
     (lambda: sloshpin.JointPD(1.0, 1.0, hold=[0.1, 0.2]), r"returned q of shape \(2,\)"),
 ])
 def test_controller_sizes_are_checked_before_the_run(controller, match):

@@ -155,14 +155,14 @@ def test_tank_link_that_does_not_exist(tmp_path):
 @pytest.mark.parametrize("old, new, expected", [
     ('width="1.0" ', "", "attribute 'width' is missing"),
     ('link="tank" width', "width", "attribute 'link' is missing"),
-    ('fill="0.5"', 'fill="1.5"', "tank.fill must be in (0, tank.height = 1) m, got 1.5"),
-    ('fill="0.5"', 'fill="1.0"', "tank.fill must be in (0, tank.height = 1) m, got 1"),
-    ('width="1.0"', 'width="0"', "tank.width must be a finite number > 0 m, got 0.0"),
-    ('width="1.0"', 'width="-1"', "tank.width must be a finite number > 0 m, got -1.0"),
+    ('fill="0.5"', 'fill="1.5"', "attribute fill must be in (0, tank.height = 1) m, got 1.5"),
+    ('fill="0.5"', 'fill="1.0"', "attribute fill must be in (0, tank.height = 1) m, got 1"),
+    ('width="1.0"', 'width="0"', "attribute width must be a finite number > 0 m, got 0.0"),
+    ('width="1.0"', 'width="-1"', "attribute width must be a finite number > 0 m, got -1.0"),
     ('depth="1.0"', 'depth="inf"', "attribute depth='inf' must be 1 finite number(s)"),
     ('width="1.0"', 'width="wide"', "attribute width='wide' must be 1 number(s)"),
-    ('density="1000"', 'density="0"', "liquid.density must be a finite number > 0"),
-    ('damping="0.05"', 'damping="2"', "liquid.damping must be in [0, 1], got 2.0"),
+    ('density="1000"', 'density="0"', "attribute density must be a finite number > 0"),
+    ('damping="0.05"', 'damping="2"', "attribute damping must be in [0, 1], got 2.0"),
     ('density="1000"', 'density="1000" colour="red"', "unknown attribute(s) colour; allowed:"),
     ('damping="0.05"/>', 'damping="0.05" xyz="0 0"/>', "attribute xyz='0 0' must be 3 finite"),
     ('damping="0.05"/>', 'damping="0.05" rpy="0 nan 0"/>', "attribute rpy='0 nan 0' must be 3"),
@@ -350,5 +350,5 @@ def test_cli_bad_urdf_names_both_files(tmp_path):
     text = SCENARIO.replace(str(PEND), str(bad)).replace("pivot", "slider")
     p, path = _run_cli(tmp_path, text)
     assert p.returncode == 2 and "Traceback" not in p.stderr
-    assert p.stderr.startswith(f"sloshpin: error: {path}: {bad}: <sloshpin:tank>: tank.fill "
+    assert p.stderr.startswith(f"sloshpin: error: {path}: {bad}: <sloshpin:tank>: attribute fill "
                                f"must be in (0, tank.height = 1) m, got 1.5"), p.stderr

@@ -91,10 +91,17 @@ class CoupledModel:
         if not np.all(np.isfinite(tau)):
             raise Breakdown(t, f"the controller's joint torques are not finite ({tau.tolist()})")
         tau = tau + self.passive.torque(q, v)
-        ev = self.liquid.evaluate(liquid_state, fs.kinematics, wrench=True, energy=energy)
-        jac, h = fs.jacobian, ev.h
-        w_bias = ev.w0 + h @ fs.drift
-        qdd = self._solve_with_friction(mass - jac.T @ h @ jac, tau - bias + jac.T @ w_bias, v)
+        try:
+            ev = self.liquid.evaluate(liquid_state, fs.kinematics, wrench=True, energy=energy)
+            jac, h = fs.jacobian, ev.h
+            w_bias = ev.w0 + h @ fs.drift
+            qdd = self._solve_with_friction(mass - jac.T @ h @ jac,
+                                            tau - bias + jac.T @ w_bias, v)
+        except np.linalg.LinAlgError as e:
+            # the BEM's matrix, or M - J^T H J (the structure with the added mass)
+            raise Breakdown(t, f"a linear solve failed ({e}): the liquid's boundary-element "
+                               f"matrix or the mass matrix with the liquid's added mass "
+                               f"became singular") from None
         acc = jac @ qdd + fs.drift
         stage = Stage(qdd=qdd, liquid_rates=ev.rates, wrench=ev.w0 + h @ acc, acceleration=acc,
                       frame=fs)

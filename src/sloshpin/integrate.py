@@ -96,13 +96,6 @@ def integrate(problem, y: np.ndarray, dt: float, n_steps: int, every: int, *,
     except Breakdown as e:
         _keep_last(problem, samples, t, t_last, y)
         return Outcome("breakdown", e, e.message, t)
-    except np.linalg.LinAlgError as e:
-        # a singular matrix: the liquid's boundary-element matrix or the structure's
-        # mass matrix (with the added mass) can no longer be solved
-        _keep_last(problem, samples, t, t_last, y)
-        b = Breakdown(t, f"a linear solve failed ({e}): the liquid's boundary-element "
-                         f"matrix or the structure's mass matrix became singular")
-        return Outcome("breakdown", b, b.message, t)
     except KeyboardInterrupt:
         _keep_last(problem, samples, t, t_last, y)
         return Outcome("interrupted", None, f"t = {t:.4f} s: interrupted (Ctrl-C)", t)
@@ -118,6 +111,6 @@ def _keep_last(problem, samples: Samples, t: float, t_last: float | None,
         return
     try:
         row, _ = problem.sample(t, y)
-    except (Breakdown, np.linalg.LinAlgError):
+    except Breakdown:
         return  # the state that broke down cannot be evaluated: the samples end before it
     samples.add(t, row)

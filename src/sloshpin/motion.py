@@ -53,6 +53,12 @@ class Motion:
         return math.inf
 
     @property
+    def time_scale(self) -> float:
+        """The shortest time over which the motion changes, s: a harmonic's period, a
+        table's row spacing (inf for a tank at rest)."""
+        return self.shortest_period
+
+    @property
     def start_time(self) -> float:
         """First time at which the motion is defined, s (-inf for analytic motions)."""
         return -math.inf
@@ -154,6 +160,10 @@ class MotionSum(Motion):
         return min((m.shortest_period for m in self.terms), default=math.inf)
 
     @property
+    def time_scale(self) -> float:
+        return min((m.time_scale for m in self.terms), default=math.inf)
+
+    @property
     def start_time(self) -> float:
         return max((m.start_time for m in self.terms), default=-math.inf)
 
@@ -191,6 +201,7 @@ class TableMotion(Motion):
         bc = "clamped" if clamped else "not-a-knot"
         self._spline = CubicSpline(t, poses, axis=0, bc_type=bc)
         self.t0, self.t1 = float(t[0]), float(t[-1])
+        self._spacing = float(np.min(np.diff(t)))
 
     @classmethod
     def from_csv(cls, path: str | Path, clamped: bool = False) -> TableMotion:
@@ -229,6 +240,10 @@ class TableMotion(Motion):
             z = np.zeros(3)
             return s(min(max(t, self.t0), self.t1)), z, z.copy()
         return s(t), s(t, 1), s(t, 2)
+
+    @property
+    def time_scale(self) -> float:
+        return self._spacing
 
     @property
     def start_time(self) -> float:

@@ -20,6 +20,15 @@ from .motion import Motion
 from .structure.kinematics import tank_pose
 
 
+def _evaluate(t: float, liquid: LiquidModel, y: np.ndarray, kin: TankKinematics, **kw):
+    """The liquid's evaluation; a singular BEM matrix is a breakdown of the liquid."""
+    try:
+        return liquid.evaluate(y, kin, **kw)
+    except np.linalg.LinAlgError as e:
+        raise Breakdown(t, f"the liquid's linear solve failed ({e}): its boundary-element "
+                           f"matrix became singular") from None
+
+
 class PrescribedProblem:
     """The liquid in a tank moving as ``motion``."""
 
@@ -33,11 +42,12 @@ class PrescribedProblem:
         return self.motion.tank_state(t, self.g)
 
     def rates(self, t: float, y: np.ndarray) -> np.ndarray:
-        return self.liquid.evaluate(y, self.kinematics(t)[0]).rates
+        return _evaluate(t, self.liquid, y, self.kinematics(t)[0]).rates
 
     def sample(self, t: float, y: np.ndarray) -> tuple[dict, np.ndarray]:
         kin, acc, pose = self.kinematics(t)
-        ev = self.liquid.evaluate(y, kin, wrench=True, energy=True)
+        self.liquid.check_motion(t, kin, acc)
+        ev = _evaluate(t, self.liquid, y, kin, wrench=True, energy=True)
         xi = self.liquid.surface(y)
         return {"surface_elevation": xi, "probe_elevation": self.probes @ xi,
                 "wrench": ev.wrench(acc),

@@ -32,6 +32,7 @@ from .structure.joints import configuration, coordinates, joint_kind, one_dof_jo
 from .structure.kinematics import tank_frame_state, tilt_from_upright
 
 PLANAR_WARNING = 0.2  # planar_motion_error above which a 2D liquid's premise is strained
+TILT_WARNING = 30.0  # degrees: a tank that starts this far from upright is likely mis-mounted
 PROGRESS_DELAY = 2.0  # s of wall time before the progress bar shows
 STEPS_PER_PERIOD = 50  # default steps per first sloshing period (and per forcing period)
 MIN_STEPS_PER_FORCING = 10  # fewer steps per forcing period than this do not resolve it
@@ -199,9 +200,10 @@ def check_motion(motion: Motion, sim: Simulation, liquid: LiquidModel) -> None:
     if sim.duration > motion.end_time + 1e-12:
         raise InputError(f"simulation.duration = {sim.duration:g} s runs past the end of the "
                          f"motion table at t = {motion.end_time:g} s")
-    # the effective gravity must keep the liquid on the bottom: sample the motion densely
-    period = min(motion.shortest_period, sim.duration)
-    n = int(min(200_000, max(200, 40 * sim.duration / period)))
+    # the effective gravity must keep the liquid on the bottom: sample the motion densely,
+    # finer than its own time scale (a harmonic's period, a table's row spacing)
+    scale = min(motion.shortest_period / 40.0, motion.time_scale / 8.0, sim.duration / 200.0)
+    n = int(min(1_000_000, math.ceil(sim.duration / scale) + 1))
     for t in np.linspace(0.0, sim.duration, n):
         kin, acc, _ = motion.tank_state(float(t), sim.gravity)
         try:
@@ -218,8 +220,8 @@ def check_motion(motion: Motion, sim: Simulation, liquid: LiquidModel) -> None:
 
 def check_forcing(motion: Motion, sim: Simulation, dt: float, liquid: LiquidModel) -> None:
     """A harmonic motion must be resolved by the time step and by the liquid's mesh."""
-    shortest_wave = math.pi * liquid.stable_step()  # 2 pi / omega_max
-    if motion.shortest_period < shortest_wave:
+    shortest_wave = math.pi * liquid.stable_step()  # 2 pi / omega_max; inf without waves
+    if math.isfinite(shortest_wave) and motion.shortest_period < shortest_wave:
         raise InputError(
             f"motion.period = {motion.shortest_period:g} s: the period must be at least that "
             f"of the shortest wave the liquid's mesh carries, {shortest_wave:.3g} s at "
@@ -363,6 +365,10 @@ def run_coupled(system: System, q0=None, v0=None, controller: Controller | None 
     res.summary["joint_names"] = system.joint_names
     if tilt > 0.5:
         res.summary["initial_tilt_deg"] = tilt
+    if tilt > TILT_WARNING:
+        res.summary["warnings"].append(
+            f"the tank starts tilted by {tilt:.1f} degrees from upright (its z axis from the "
+            f"world's up): check the tank's mount and q0 (README: A tank on your own URDF)")
     cart = spring_cart(system, q0)
     if cart is not None:
         res.summary["spring_cart"] = cart

@@ -175,6 +175,9 @@ class Simulation:
                            checks.positive("simulation.duration", self.duration, "s"))
         if self.dt is not None:
             object.__setattr__(self, "dt", checks.positive("simulation.dt", self.dt, "s"))
+            if self.dt > self.duration:
+                raise InputError(f"simulation.dt = {self.dt:g} s must be <= "
+                                 f"simulation.duration = {self.duration:g} s")
             if self.duration / self.dt > MAX_STEPS:
                 raise InputError(
                     f"simulation.dt = {self.dt:g} s makes {self.duration / self.dt:.3g} steps "

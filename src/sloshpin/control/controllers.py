@@ -57,8 +57,9 @@ class ConstantTorque(Controller):
 
     def bound(self, model):
         if len(self.tau) != model.nv:
-            raise InputError(f"controller.torque must have {model.nv} values (one per degree "
-                             f"of freedom), got {len(self.tau)}")
+            n = f"{model.nv} value" + ("s" if model.nv != 1 else "")
+            raise InputError(f"controller.torque must have {n} (one per degree of freedom), "
+                             f"got {len(self.tau)}")
         return self
 
     def torque(self, t, q, v, model, data):
@@ -131,8 +132,9 @@ def _fit_reference(reference, model: pin.Model):
 def _check_fit(gains, reference, model: pin.Model) -> None:
     for key, g in zip(("kp", "kd"), gains, strict=True):
         if g.size not in (1, model.nv):
-            raise InputError(f"controller.{key} must have 1 or {model.nv} values (one per "
-                             f"degree of freedom), got {g.size}")
+            sizes = "1 value" if model.nv == 1 else f"1 or {model.nv} values"
+            raise InputError(f"controller.{key} must have {sizes} (one per degree of "
+                             f"freedom), got {g.size}")
     if reference is not None:
         # one evaluation before the run: a reference that does not fit fails here, not in
         # the middle of it

@@ -11,15 +11,18 @@ def payload_model(system, gravity: float | None = None) -> pin.Model:
 
     The liquid at rest is a box b x E x h (tank width, depth, fill) of mass
     density * b * E * h with its centre at (0, 0, h/2) in the tank frame T; its inertia is
-    added to the body of T's parent joint (as ``CoupledModel`` does in liquid mode
-    "frozen", so a computed-torque controller with this model is exact for that mode).
+    added to the body of T's parent joint: the same body as the "frozen" liquid model's, so a
+    computed-torque controller with this model is exact for that model. With
+    ``liquid.model = "none"`` there is no liquid to append: a plain copy.
 
     Args:
         system: a :class:`~sloshpin.structure.System`.
         gravity: g, m/s^2, along the world's -z; None keeps ``system.model.gravity``
-            (:class:`ComputedTorque` sets its model's gravity at each call anyway).
+            (:class:`~sloshpin.control.ComputedTorque` uses the structure's gravity anyway).
     """
     model = pin.Model(system.model)
+    if system.liquid.model == "none":
+        return model
     tank = system.tank
     mass = system.liquid.density * tank.width * tank.depth * tank.fill
     box = pin.Inertia.FromBox(mass, tank.width, tank.depth, tank.fill)

@@ -54,7 +54,7 @@ TABLES: dict[str, list[KeyDoc]] = {
                "to the scenario file"),
         KeyDoc("root", "-", '`"fixed"`', "how the URDF's root link is attached to the world: "
                + ", ".join(f'`"{r}"`' for r in ROOTS) + ' (a floating base: q0 starts with x, '
-               "y, z, qx, qy, qz, qw)"),
+               "y, z, qx, qy, qz, qw for a free-flyer, x, y, cos, sin for planar)"),
         KeyDoc("q0", "m or rad", "neutral", "the initial configuration: one value per joint "
                "(continuous joints: the angle), or Pinocchio's configuration vector (nq "
                "values: (cos, sin) for a continuous joint, a unit quaternion for a "

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
 from ..params import Liquid, Tank
 from ..settings import Initial
 from .base import Evaluation, LiquidModel, TankKinematics
@@ -92,6 +93,10 @@ class _StillSurface(LiquidModel):
         return 0
 
     def state0(self, initial: Initial, kin: TankKinematics) -> np.ndarray:
+        if initial != Initial():
+            raise InputError(f"[initial] applies to a free surface: liquid.model = "
+                             f"{self.name!r} keeps the liquid still (leave out [initial], or "
+                             f"use liquid.model = 'bem2d'); got {initial}")
         return np.zeros(0)
 
     def surface(self, state: np.ndarray) -> np.ndarray:

@@ -202,7 +202,11 @@ def read_tank_element(urdf: Path) -> tuple[str, Tank, Liquid, pin.SE3]:
                         damping=_floats(where, "damping", el.get("damping"), 1, [0.0])[0],
                         model=el.get("model", Liquid.model))
     except InputError as e:
-        raise InputError(f"{where}: {e}") from None
+        # the dataclasses name scenario keys (tank.fill); here they are attributes
+        msg = str(e)
+        for table in ("tank.", "liquid."):
+            msg = msg.replace(table, "attribute ", 1) if msg.startswith(table) else msg
+        raise InputError(f"{where}: {msg}") from None
     xyz = _floats(where, "xyz", el.get("xyz"), 3, [0.0, 0.0, 0.0])
     rpy = _floats(where, "rpy", el.get("rpy"), 3, [0.0, 0.0, 0.0])
     offset = pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.array(xyz))

@@ -229,10 +229,11 @@ class Bem2dLiquid(LiquidModel):
     def state0(self, initial: Initial, kin: TankKinematics) -> np.ndarray:
         """[xi, Phi] at t = 0; "level" uses the in-plane tilt of gravity in T."""
         kind = "mode" if initial.surface in ("mode1", "mode") else initial.surface
-        if kind == "mode" and initial.mode_number > self.disc.elements // 4:
+        most = self.disc.elements // 6  # at least 12 elements per wavelength
+        if kind == "mode" and initial.mode_number > most:
             raise InputError(f"initial.mode = {initial.mode_number} is finer than the mesh "
-                             f"resolves (at most elements / 4 = {self.disc.elements // 4} at "
-                             f"simulation.elements = {self.disc.elements})")
+                             f"resolves: it must be at most elements / 6 = {most} at "
+                             f"simulation.elements = {self.disc.elements}")
         g = kin.gravity
         theta = math.atan2(g[0], -g[2])  # the tilt about T's y that gravity shows in the plane
         xi = self.initial_surface(kind, initial.surface_amplitude, initial.mode_number, theta)
@@ -333,6 +334,12 @@ class Bem2dLiquid(LiquidModel):
         if wrench or energy:
             # out of the plane: the liquid as a rigid body at its current shape
             i6 = self.section_inertia(self.split(state)[0])
+            if energy:
+                # the rigid velocity field of (v_y, omega_x, omega_z) is orthogonal to the
+                # section's in-plane flow (its in-plane part is odd in y): energies add
+                v_oop = np.zeros(6)
+                v_oop[OUT_OF_PLANE] = kin.spatial_velocity[OUT_OF_PLANE]
+                out.kinetic += 0.5 * float(v_oop @ i6 @ v_oop)
             w0, h6 = rigid_wrench(i6, kin)
             # the in-plane rows keep the rigid coupling to the out-of-plane accelerations
             # (and gravity's out-of-plane part) but take the BEM's own in-plane response;
@@ -592,7 +599,7 @@ class Bem2dLiquid(LiquidModel):
         """Breakdown when gravity minus T's acceleration points up in T: the liquid would
         leave the bottom (the tank turned over, or falls faster than g)."""
         g_eff = kin.gravity - acceleration[:3]
-        if g_eff[2] >= 0.0:
+        if g_eff[2] >= -1e-9 * self.gravity:  # round-off of a free fall counts as one
             raise Breakdown(t, f"the effective gravity in the tank (gravity minus the tank's "
                                f"acceleration, {np.round(g_eff, 3).tolist()} m/s^2 in T) "
                                f"points away from the bottom: the tank turned over or "
