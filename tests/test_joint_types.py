@@ -304,3 +304,28 @@ def test_a_free_flyer_without_liquid_may_fall_freely():
                                progress=False)
     assert res.status == "completed", res.message
     np.testing.assert_allclose(res.q[:, 2], -0.5 * 9.81 * res.t ** 2, rtol=0, atol=1e-12)
+
+
+def test_joint_plots_draw_a_quaternion_as_its_rotation_vector():
+    """joints.png draws a free-flyer's rotation as axis times angle (rad), not the
+    quaternion's components; a continuous joint as its unwrapped angle."""
+    from sloshpin.viz.plots import _coordinates
+
+    angle = np.linspace(-3.0, 3.0, 7)
+    axis = np.array([0.0, 0.6, 0.8])
+    quat = np.column_stack([np.outer(np.sin(angle / 2), axis), np.cos(angle / 2)])
+    names = ("b.x", "b.y", "b.z", "b.qx", "b.qy", "b.qz", "b.qw", "j.cos", "j.sin")
+    theta = np.linspace(0.0, 7.0, 7)  # beyond pi: unwrapped
+    q = np.column_stack([np.zeros((7, 3)), -quat, np.cos(theta), np.sin(theta)])  # -q: same
+    structure = sloshpin.StructureInfo("u.urdf", "free-flyer", (), names, ("-",) * 9,
+                                       ("d",) * 7, ("-",) * 7)
+
+    class R:
+        pass
+
+    r = R()
+    r.structure = structure
+    out_names, cols = _coordinates(r, q)
+    assert out_names == ["b.x", "b.y", "b.z", "b.rx", "b.ry", "b.rz", "j"]
+    np.testing.assert_allclose(cols[:, 3:6], np.outer(angle, axis), atol=1e-12)
+    np.testing.assert_allclose(cols[:, 6], theta, atol=1e-12)

@@ -170,11 +170,23 @@ def _wrench(result: Result, show: bool) -> Figure:
 
 
 def _coordinates(result: Result, q: np.ndarray) -> tuple[list[str], np.ndarray]:
-    """Columns of q to draw: a continuous joint's (cos, sin) as its (unwrapped) angle."""
+    """Columns of q to draw: a continuous joint's (cos, sin) as its (unwrapped) angle, a
+    free-flyer's quaternion as its rotation vector (rad)."""
     names = _names(result)
     out_names, cols, i = [], [], 0
     while i < len(names):
-        if names[i].endswith(".cos") and i + 1 < len(names) and names[i + 1].endswith(".sin"):
+        if names[i].endswith(".qx") and i + 3 < len(names) and names[i + 3].endswith(".qw"):
+            # a quaternion as its rotation vector (axis times angle, rad): readable
+            quat = q[:, i:i + 4] * np.sign(q[:, i + 3:i + 4] + 1e-300)
+            sin_half = np.linalg.norm(quat[:, :3], axis=1)
+            angle = 2.0 * np.arctan2(sin_half, quat[:, 3])
+            scale = np.where(sin_half > 1e-12, angle / np.maximum(sin_half, 1e-300), 2.0)
+            base = names[i][:-3]
+            for k, axis in enumerate("xyz"):
+                out_names.append(f"{base}.r{axis}")
+                cols.append(quat[:, k] * scale)
+            i += 4
+        elif names[i].endswith(".cos") and i + 1 < len(names) and names[i + 1].endswith(".sin"):
             out_names.append(names[i][:-4])
             cols.append(np.unwrap(np.arctan2(q[:, i + 1], q[:, i])))
             i += 2
