@@ -47,6 +47,15 @@ class Motion:
         return (kin, np.array([a_lin[0], a_lin[1], a_lin[2], 0.0, acc[2], 0.0]),
                 np.array([pose[0], 0.0, pose[1], *quat]))
 
+    def check_span(self, duration: float, source: str = "") -> None:
+        """InputError if a run of ``duration`` s goes past the motion's end (a table's last
+        row); ``source`` names the table files in the message."""
+        if duration > self.end_time + 1e-12:
+            files = f" ({source})" if source else ""
+            raise InputError(f"simulation.duration = {duration:g} s runs past the end of the "
+                             f"motion table{files} at t = {self.end_time:g} s; shorten "
+                             f"simulation.duration or extend the table")
+
     @property
     def shortest_period(self) -> float:
         """The shortest period of the motion's harmonic parts, s (inf if none)."""

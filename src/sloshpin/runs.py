@@ -28,7 +28,7 @@ from .reports import planar_motion, slosh_decay, spring_cart, tracking
 from .result import Result, StructureInfo
 from .settings import MAX_STEPS, Initial, Output, Simulation, sample_every
 from .structure import System
-from .structure.joints import configuration, coordinates, joint_kind, one_dof_joints
+from .structure.joints import configuration, joint_kind, one_dof_joints
 from .structure.kinematics import tank_frame_state, tilt_from_upright
 
 PLANAR_WARNING = 0.2  # planar_motion_error above which a 2D liquid's premise is strained
@@ -141,7 +141,7 @@ def _result(samples: Samples, outcome: Outcome, wall: float, liquid: LiquidModel
             "warnings": [outcome.message] if outcome.message else [],
             "settings": {**settings, "simulation": asdict(sim), "output": asdict(output)},
         })
-    rep = liquid.report(res.t, res.surface_elevation, liquid.max_slope)
+    rep = liquid.report(res.t, res.surface_elevation)
     res.summary.update(rep.entries)
     res.summary["warnings"].extend(rep.warnings)
     if liquid.state_size:
@@ -197,9 +197,7 @@ def check_motion(motion: Motion, sim: Simulation, liquid: LiquidModel) -> None:
     if motion.start_time > 1e-12:
         raise InputError(f"the motion table starts at t = {motion.start_time:g} s: it must "
                          f"start at t <= 0")
-    if sim.duration > motion.end_time + 1e-12:
-        raise InputError(f"simulation.duration = {sim.duration:g} s runs past the end of the "
-                         f"motion table at t = {motion.end_time:g} s")
+    motion.check_span(sim.duration)
     # the effective gravity must keep the liquid on the bottom: sample the motion densely,
     # finer than its own time scale (a harmonic's period, a table's row spacing)
     scale = min(motion.shortest_period / 40.0, motion.time_scale / 8.0, sim.duration / 200.0)
@@ -395,4 +393,4 @@ def _motion_reports(system: System, controller: Controller, liquid: LiquidModel,
                                                       res.q)
 
 
-__all__ = ["coordinates", "run_coupled", "run_prescribed", "time_step"]
+__all__ = ["initial_configuration", "run_coupled", "run_prescribed", "time_step"]

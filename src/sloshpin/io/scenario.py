@@ -189,11 +189,7 @@ def _build(doc: dict, path: Path) -> Scenario:
     simulation = _dataclass(Simulation, "simulation", tables["simulation"])
     output = _output(tables["output"])
     output.check_probes(tank.width)
-    if simulation.duration > motion.end_time + 1e-12:
-        raise InputError(f"simulation.duration = {simulation.duration:g} s runs past the end "
-                         f"of the motion table ({_table_files(spec)}) at t = "
-                         f"{motion.end_time:g} s; shorten simulation.duration or extend the "
-                         f"table")
+    motion.check_span(simulation.duration, _table_files(spec))
     return Scenario(tank=tank, liquid=liquid, motion=motion, initial=initial,
                     simulation=simulation, output=output, source=path, motion_spec=spec)
 
@@ -249,11 +245,7 @@ def _build_coupled(doc: dict, tables: dict, path: Path) -> Scenario:
         except InputError as e:
             raise InputError(f"[{where}]: {e}") from None
         joints[name] = _joint_elements(jt, where)
-    try:
-        system = system.with_overrides(tank=tables["tank"], liquid=tables["liquid"],
-                                       joints=joints)
-    except TypeError:  # pragma: no cover - keys were checked above
-        raise
+    system = system.with_overrides(tank=tables["tank"], liquid=tables["liquid"], joints=joints)
     q0 = _configuration(st, "structure", "q0", system)
     v0 = np.zeros(system.nv) if "v0" not in st else checks.vector(
         "structure.v0", st["v0"], system.nv, what=_dofs(system))
@@ -293,8 +285,7 @@ def _joint_elements(d: dict, where: str) -> JointElements:
                                                               "coefficient")) from None
 
 
-def _configuration(t: dict, where: str, key: str, system: System,
-                   default: Any = None) -> np.ndarray:
+def _configuration(t: dict, where: str, key: str, system: System) -> np.ndarray:
     """A configuration given as ``key`` (SI; nq values, or one per joint) or ``key_deg``."""
     deg = f"{key}_deg"
     if key in t and deg in t:
@@ -304,9 +295,7 @@ def _configuration(t: dict, where: str, key: str, system: System,
         angles = checks.vector(f"{where}.{deg}", t[deg], system.nv,
                                what=f"degrees, one per joint: {', '.join(system.joint_names)}")
         return configuration(system.model, np.radians(angles))
-    if key not in t:
-        return initial_configuration(system, default, f"{where}.{key}")
-    return initial_configuration(system, t[key], f"{where}.{key}")
+    return initial_configuration(system, t.get(key), f"{where}.{key}")
 
 
 def _revolute_only(system: System, key: str, si_key: str) -> None:

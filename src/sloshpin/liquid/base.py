@@ -186,10 +186,6 @@ class LiquidModel(abc.ABC):
         """The model's resolution and derived constants, for summary.json."""
         return {}
 
-    def report(self, t: np.ndarray, surface: np.ndarray, max_slope: float) -> Report:
+    def report(self, t: np.ndarray, surface: np.ndarray) -> Report:
         """Summary entries and warnings from the recorded surface (T, N) at times t (T,)."""
         return Report()
-
-    @property
-    def max_slope(self) -> float:
-        return math.inf

@@ -222,10 +222,6 @@ class Bem2dLiquid(LiquidModel):
     def state_size(self) -> int:
         return 2 * self.x.size
 
-    @property
-    def max_slope(self) -> float:
-        return self._max_slope
-
     def state0(self, initial: Initial, kin: TankKinematics) -> np.ndarray:
         """[xi, Phi] at t = 0; "level" uses the in-plane tilt of gravity in T."""
         kind = "mode" if initial.surface in ("mode1", "mode") else initial.surface
@@ -606,7 +602,7 @@ class Bem2dLiquid(LiquidModel):
                                f"accelerates downwards faster than gravity, and the liquid "
                                f"would leave the bottom")
 
-    def report(self, t: np.ndarray, surface: np.ndarray, max_slope: float) -> Report:
+    def report(self, t: np.ndarray, surface: np.ndarray) -> Report:
         """The steepest sampled slope, with a warning where smoothing shapes the result."""
         if surface.size == 0:
             return Report()
