@@ -51,9 +51,29 @@ class Topology:
         object.__setattr__(self, "duplicate_point", self.slot_point[dup])
 
 
+TINY = 1e-300  # added to r^2 so that log(r^2) stays finite where a node meets the point
+
+
 @numba.njit(cache=True, fastmath=True)
-def _integrals(px, pz, slot_xy, elem_a, elem_b, n_slots):  # pragma: no cover - compiled
-    """Element integrals accumulated per slot, transposed: (S, M) single and double layer.
+def pair_geometry(px, pz, dx, dz, r2):  # pragma: no cover - compiled
+    """dx[j, i] = x_j - x_i, dz[j, i] = z_j - z_i and r2 = dx^2 + dz^2 + TINY between the
+    points (M,): the vector from point i to node j, the node index first so that the
+    element loop runs over contiguous points."""
+    m = px.size
+    for j in range(m):
+        for i in range(m):
+            a = px[j] - px[i]
+            b = pz[j] - pz[i]
+            dx[j, i] = a
+            dz[j, i] = b
+            r2[j, i] = a * a + b * b + TINY
+
+
+@numba.njit(cache=True, fastmath=True)
+def layer_integrals(px, pz, log_r2, theta, slot_point, elem_a, elem_b, gt, kt
+                    ):  # pragma: no cover - compiled
+    """Element integrals accumulated into gt (S, M) per slot and kt (M, M) per point, both
+    transposed (gt[s, i] = G[i, s]), with the free term on kt's diagonal.
 
     For a collocation point P and a straight element A -> B of length l, with s the
     abscissa of P along the element from A and d its signed distance (positive outside),
@@ -62,24 +82,31 @@ def _integrals(px, pz, slot_xy, elem_a, elem_b, n_slots):  # pragma: no cover - 
         int u ln r du          = [(r^2 ln(r^2) - u^2)/4]
         int d / r^2 du         = atan(u/d)        (the angle the element subtends at P)
         int u d / r^2 du       = d ln(r^2)/2
-    The inner loop runs over points so that it vectorises.
+    ln(r^2) and the angle of each node seen from each point (``log_r2``, ``theta``: (M, M),
+    node first) are shared by the node's two elements: the subtended angle is the
+    difference of its ends' angles, taken in (-pi, pi], and 0 where P is an end (P never
+    lies inside an element). The inner loop runs over points so that it vectorises.
     """
     m = px.size
-    gt = np.zeros((n_slots, m))
-    ht = np.zeros((n_slots, m))
+    gt[:, :] = 0.0
+    kt[:, :] = 0.0
     c = 1.0 / (2.0 * np.pi)
+    two_pi = 2.0 * np.pi
     for e in range(elem_a.size):
         a = elem_a[e]
         b = elem_b[e]
-        ax = slot_xy[a, 0]
-        az = slot_xy[a, 1]
-        dx = slot_xy[b, 0] - ax
-        dz = slot_xy[b, 1] - az
+        pa = slot_point[a]
+        pb = slot_point[b]
+        ax = px[pa]
+        az = pz[pa]
+        dx = px[pb] - ax
+        dz = pz[pb] - az
         length = np.sqrt(dx * dx + dz * dz)
         inv = 1.0 / length
         tx = dx * inv
         tz = dz * inv
-        ga, gb, ha, hb = gt[a], gt[b], ht[a], ht[b]
+        la, lb, ta, tb = log_r2[pa], log_r2[pb], theta[pa], theta[pb]
+        ga, gb, ka, kb = gt[a], gt[b], kt[pa], kt[pb]
         for i in range(m):
             qx = px[i] - ax
             qz = pz[i] - az
@@ -89,19 +116,54 @@ def _integrals(px, pz, slot_xy, elem_a, elem_b, n_slots):  # pragma: no cover - 
             d2 = d * d
             r1 = s * s + d2
             r2 = u2 * u2 + d2
-            # r = 0 only where a factor r^2 or u vanishes too: the tiny shift keeps log finite
-            l1 = np.log(r1 + 1e-300)
-            l2 = np.log(r2 + 1e-300)
-            j0 = np.arctan2(d * length, d2 - s * u2)
+            l1 = la[i]
+            l2 = lb[i]
+            j0 = ta[i] - tb[i]
+            j0 = j0 - two_pi if j0 > np.pi else j0
+            j0 = j0 + two_pi if j0 < -np.pi else j0
+            j0 = 0.0 if r1 * r2 == 0.0 else j0
             i0 = 0.5 * (u2 * l2 + s * l1) - length + d * j0
             i1 = 0.25 * (r2 * l2 - r1 * l1 - u2 * u2 + s * s)
             g_b = -c * (i1 + s * i0) * inv
             gb[i] += g_b
             ga[i] += -c * i0 - g_b
             h_b = c * (0.5 * d * (l2 - l1) + s * j0) * inv
-            hb[i] += h_b
-            ha[i] += c * j0 - h_b
-    return gt, ht
+            kb[i] += h_b
+            ka[i] += c * j0 - h_b
+    # free term: a uniform potential has no flux, so each row of K sums to zero
+    total = np.zeros(m)
+    for j in range(m):
+        total += kt[j]
+    for i in range(m):
+        kt[i, i] -= total[i]
+
+
+class LayerWork:
+    """Buffers for :func:`layers` on M points and S slots, reused from stage to stage."""
+
+    def __init__(self, n_points: int, n_slots: int):
+        m = n_points
+        self.dx, self.dz, self.r2 = np.empty((m, m)), np.empty((m, m)), np.empty((m, m))
+        self.log_r2, self.theta = np.empty((m, m)), np.empty((m, m))
+        self.gt, self.kt = np.empty((n_slots, m)), np.empty((m, m))
+
+
+def layers(topo: Topology, px: np.ndarray, pz: np.ndarray, work: LayerWork | None = None
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """(gt, kt): the single layer G (M, S) and the double layer K (M, M), transposed
+    (C-ordered gt[s, i] = G[i, s], so gt.T is G in Fortran order), for points at
+    (``px``, ``pz``) (M,), the slots at their points.
+
+    The logarithms and angles go through numpy's vectorised ufuncs (several times faster
+    than scalar calls in compiled loops); the buffers of ``work`` are overwritten.
+    """
+    w = work or LayerWork(topo.n_points, topo.slot_point.size)
+    pair_geometry(px, pz, w.dx, w.dz, w.r2)
+    np.log(w.r2, out=w.log_r2)
+    np.arctan2(w.dz, w.dx, out=w.theta)
+    layer_integrals(px, pz, w.log_r2, w.theta, topo.slot_point, topo.elem_a, topo.elem_b,
+                    w.gt, w.kt)
+    return w.gt, w.kt
 
 
 @dataclass
@@ -119,16 +181,15 @@ class Influence:
 
 
 def assemble(topo: Topology, slot_xy: np.ndarray, point_xy: np.ndarray) -> Influence:
-    """Assemble G and K for nodes at ``slot_xy`` (S, 2); collocation at ``point_xy`` (M, 2)."""
-    gt, ht = _integrals(np.ascontiguousarray(point_xy[:, 0]), np.ascontiguousarray(point_xy[:, 1]),
-                        np.ascontiguousarray(slot_xy), topo.elem_a, topo.elem_b,
-                        topo.slot_point.size)
-    kt = ht[topo.primary_slot]
-    kt[topo.duplicate_point] += ht[topo.duplicate_slot]
-    k = np.ascontiguousarray(kt.T)
-    k[np.diag_indices(topo.n_points)] -= k.sum(axis=1)
-    g = np.ascontiguousarray(gt.T)
-    return Influence(g=g, k=k)
+    """Assemble G and K for nodes at ``slot_xy`` (S, 2), collocated at their points
+    ``point_xy`` (M, 2) (each slot sits on its point: ``slot_xy = point_xy[slot_point]``)."""
+    px = np.ascontiguousarray(point_xy[:, 0], dtype=float)
+    pz = np.ascontiguousarray(point_xy[:, 1], dtype=float)
+    if not np.array_equal(np.asarray(slot_xy, float), point_xy[topo.slot_point]):
+        raise ValueError("assemble: every slot must sit on its point (slot_xy = "
+                         "point_xy[topology.slot_point])")
+    gt, kt = layers(topo, px, pz)
+    return Influence(g=np.ascontiguousarray(gt.T), k=np.ascontiguousarray(kt.T))
 
 
 class MixedProblem:

@@ -24,16 +24,15 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from ... import checks
 from ...errors import Breakdown, InputError, Spill
 from ...params import Liquid, Tank
 from ...settings import MAX_ELEMENTS, Initial
 from ..base import Evaluation, LiquidModel, Report, TankKinematics
-from ..rigid import frame_bias, rigid_wrench, spatial_inertia
-from .bem import MixedProblem, assemble, solve_neumann
 from .mesh import TankMesh
+from .section import carried_wrench, section_inertia
+from .stage import TankStage, _pressure_loads, _rates
 from .surface import derivative_matrix, mode_shape, smoothing_matrix, trapezoid_weights
 
 IN_PLANE = np.array([0, 2, 4])  # (f_x, f_z, m_y) / (a_x, a_z, alpha_y) in a 6-vector
@@ -180,17 +179,6 @@ class Bem2dLiquid(LiquidModel):
         self._rho_e = liquid.density * tank.depth
         self.volume0 = tank.area * tank.depth
         m = self.mesh
-        topo = m.topology
-        wall_e = m.wall_elements
-        fs_mask = np.ones(topo.elem_a.size, bool)
-        fs_mask[wall_e] = False
-        self._fs_elems = np.flatnonzero(fs_mask)[::-1]  # left to right
-        pos = np.empty(topo.slot_point.size, int)
-        pos[m.wall_slots] = np.arange(m.wall_slots.size)
-        self._wall_ea = pos[topo.elem_a[wall_e]]  # element ends as positions in wall_slots
-        self._wall_eb = pos[topo.elem_b[wall_e]]
-        self._wall_pts = topo.slot_point[m.wall_slots]
-        self._surface_points = np.arange(self.x.size)
         self._dx = np.diff(self.x)
         # int x xi dx and int x^2 xi dx over the piecewise-linear surface, as weights on xi
         x0, x1, dx = self.x[:-1], self.x[1:], self._dx
@@ -202,10 +190,11 @@ class Bem2dLiquid(LiquidModel):
         self._mom_xx[1:] += dx * (x0 * x0 + 2 * x0 * x1 + 3 * x1 * x1) / 12.0
         # d/ds along each wall side as fixed matrices: the side walls' nodes sit at fixed
         # fractions of the wetted height, so d/dz there is (d/dfrac) / xi_wall
-        eye_w = np.eye(m.n_wall + 1)
-        self._d_frac = np.gradient(eye_w, m._frac, axis=0, edge_order=2)
+        d_frac = np.gradient(np.eye(m.n_wall + 1), m._frac, axis=0, edge_order=2)
         xb = m._xb
-        self._d_bottom = np.gradient(np.eye(xb.size), xb, axis=0, edge_order=2)
+        d_bottom = np.gradient(np.eye(xb.size), xb, axis=0, edge_order=2)
+        self._stage = TankStage(m, self.d_dx, self.weights, d_bottom, d_frac,
+                                disc.compatibility)
 
     # ------------------------------------------------------------------ state
     @property
@@ -275,18 +264,18 @@ class Bem2dLiquid(LiquidModel):
         elif velocity == "with-tank":
             phi = kin.velocity[0] * self.x + kin.velocity[1] * xi
             if kin.omega != 0.0:
-                slot_xy = self.mesh.slot_coordinates(xi)
-                infl = assemble(self.mesh.topology, slot_xy, self.mesh.point_coordinates(slot_xy))
-                phi = phi + kin.omega * self._rotation_potential(infl, slot_xy, xi)[:self.x.size]
+                self._stage.factor(xi)
+                phi = phi + kin.omega * self._rotation_potential(xi)[:self.x.size]
         else:
             raise InputError(f"initial.velocity must be 'with-tank' or 'rest', got {velocity!r}")
         return np.concatenate([xi, phi])
 
     def preload(self) -> None:
-        """Load the compiled BEM kernel now (about a second from numba's cache, the first
-        time in a process), so that it is not charged to the first time step."""
-        slot_xy = self.mesh.slot_coordinates(np.full(self.x.size, self.tank.fill))
-        assemble(self.mesh.topology, slot_xy, self.mesh.point_coordinates(slot_xy))
+        """Load the compiled kernels now (a fraction of a second from numba's cache, the
+        first time in a process), so that it is not charged to the first time step."""
+        y = np.concatenate([np.full(self.x.size, self.tank.fill), np.zeros(self.x.size)])
+        self.evaluate_plane(y, PlaneKinematics(np.zeros(2), 0.0, np.array([0.0, -1.0])),
+                            wrench=True)
 
     def smooth(self, y: np.ndarray) -> np.ndarray:
         """Apply the paper's smoothing to xi and Phi, keeping the volume."""
@@ -310,15 +299,14 @@ class Bem2dLiquid(LiquidModel):
         nrm[m.surface_slots, 1] = 1.0 / s
         return nrm
 
-    def _rotation_potential(self, infl, slot_xy, xi):
-        """chi at every point: harmonic, dchi/dn = (z, -x).n on the whole boundary.
+    def _rotation_potential(self, xi):
+        """chi at every point: harmonic, dchi/dn = (z, -x).n on the whole boundary, on the
+        boundary the stage was last factored at (heights ``xi``).
 
         omega chi is the potential whose normal velocity matches the rigid rotation's
         (Stokes-Joukowski); the damping potential L needs it when the tank rotates (eqs. 38-39).
         """
-        nrm = self._slot_normals(slot_xy, self.d_dx @ xi)
-        q = slot_xy[:, 1] * nrm[:, 0] - slot_xy[:, 0] * nrm[:, 1]
-        return solve_neumann(infl, q)
+        return self._stage.rotation_potential(xi, self.d_dx @ xi)
 
     def evaluate(self, state: np.ndarray, kin: TankKinematics, *, wrench: bool = False,
                  energy: bool = False) -> Evaluation:
@@ -336,14 +324,13 @@ class Bem2dLiquid(LiquidModel):
                 v_oop = np.zeros(6)
                 v_oop[OUT_OF_PLANE] = kin.spatial_velocity[OUT_OF_PLANE]
                 out.kinetic += 0.5 * float(v_oop @ i6 @ v_oop)
-            w0, h6 = rigid_wrench(i6, kin)
             # the in-plane rows keep the rigid coupling to the out-of-plane accelerations
             # (and gravity's out-of-plane part) but take the BEM's own in-plane response;
             # the BEM's w0 + h a' is for the planar frame's acceleration a' = a - extra
             extra = np.array([plane.extra[0], plane.extra[1], 0.0])
-            w0[IN_PLANE] = (ev.w0 - ev.h @ extra
-                            + i6[_IP_OOP] @ frame_bias(kin)[OUT_OF_PLANE])
-            h6[_IP_IP] = ev.h
+            w0, h6 = carried_wrench(i6, np.asarray(kin.velocity, float),
+                                    np.asarray(kin.omega, float),
+                                    np.asarray(kin.gravity, float), ev.w0, ev.h, extra)
             out.w0, out.h = w0, h6
         return out
 
@@ -353,83 +340,43 @@ class Bem2dLiquid(LiquidModel):
 
         ``energy`` (default: as ``wrench``) also computes the energies and the volume.
         """
-        m = self.mesh
+        st = self._stage
         n1 = self.x.size
         xi, phi = self.split(y)
         mu = self.mu
-        ux, uz = kin.velocity
-        om = kin.omega
-
-        slot_xy = m.slot_coordinates(xi)
-        point_xy = m.point_coordinates(slot_xy)
-        infl = assemble(m.topology, slot_xy, point_xy)
-        prob = MixedProblem(infl, self._surface_points, m.surface_slots, m.wall_slots,
-                            m.free_points)
-
-        wall_xy = slot_xy[m.wall_slots]
-        wn = m.wall_normals
+        ux, uz = (float(v) for v in kin.velocity)
+        om = float(kin.omega)
+        st.factor(xi)
         # Galilean split: the BEM solves for phi' = Phi - U.r, which the tank's translation
         # leaves alone (a uniformly moving tank has phi' = 0 exactly, whatever the mesh);
         # on the walls only the rotation's normal velocity (Omega x r).n drives it (eq. 24)
-        q_wall_rel = om * (wall_xy[:, 1] * wn[:, 0] - wall_xy[:, 0] * wn[:, 1])
+        pz = st.pz
+        wp = self.mesh.topology.slot_point[st.wall_slots]
+        wn = st.wall_normals
+        q_wall_rel = om * (pz[wp] * wn[:, 0] - st.px[wp] * wn[:, 1])
         phi_rel = phi - ux * self.x - uz * xi
-        q_fs_rel, phi_free_rel = prob.solve(phi_rel, q_wall_rel)
-
-        elen = np.hypot(*(slot_xy[m.topology.elem_b] - slot_xy[m.topology.elem_a]).T)
-        if self.disc.compatibility:
-            # eq. 40: zero net flux, corrected on the free surface where q is unknown
-            e_fs = elen[self._fs_elems]
-            e_w = elen[m.wall_elements]
-            flux = 0.5 * (e_fs @ (q_fs_rel[:-1] + q_fs_rel[1:])
-                          + e_w @ (q_wall_rel[self._wall_ea] + q_wall_rel[self._wall_eb]))
-            q_fs_rel = q_fs_rel - flux / e_fs.sum()
-
-        xi_x = self.d_dx @ xi
-        dphi_dx = self.d_dx @ phi_rel
-        s2 = 1.0 + xi_x * xi_x
-        s1 = np.sqrt(s2)
-        qs = q_fs_rel * s1
-        vx = (dphi_dx - xi_x * qs) / s2
-        # at the walls the normal velocity is known exactly (eq. 24): here, the rotation's
-        vx[0] = om * xi[0]
-        vx[-1] = om * xi[-1]
-        vz = qs + xi_x * vx
-        vz[1:-1] = (xi_x[1:-1] * dphi_dx[1:-1] + qs[1:-1]) / s2[1:-1]
-        # back to the absolute velocity, potential and fluxes
-        vx += ux
-        vz += uz
-        q_wall = q_wall_rel + ux * wn[:, 0] + uz * wn[:, 1]
-        q_fs = q_fs_rel + (uz - ux * xi_x) / s1
-        phi_free = phi_free_rel + ux * point_xy[n1:, 0] + uz * point_xy[n1:, 1]
-        wx = ux + om * xi
-        wz = uz - om * self.x
-        ur, vr = vx - wx, vz - wz
-
-        # damping potential L with grad L ~ u (eqs. 37-39)
-        phi_all = np.concatenate([phi, phi_free])
-        big_l = phi_all - ux * point_xy[:, 0] - uz * point_xy[:, 1]
-        if om != 0.0 and mu != 0.0:
-            big_l = big_l - om * self._rotation_potential(infl, slot_xy, xi)
-        # gravity's potential per unit mass, relative to the still surface's centre (a
-        # Bernoulli constant): -f.r with f the in-plane gravity in T
+        sol = st.solve(q_wall_rel[None, :], phi_rel[None, :])[0]
+        chi = (self._rotation_potential(xi) if om != 0.0 and mu != 0.0
+               else np.empty(0))
         fx, fz = kin.gravity[0] - kin.extra[0], kin.gravity[1] - kin.extra[1]
-        gpot = -(fx * point_xy[:, 0] + fz * (point_xy[:, 1] - self.tank.fill))
-        if kin.spin != (0.0, 0.0):
-            sx, sz = kin.spin
-            gpot = gpot - 0.5 * ((sz * point_xy[:, 0] - sx * point_xy[:, 1]) ** 2
-                                 - (sx * self.tank.fill) ** 2)
-
-        xi_t = vr - ur * xi_x
-        xi_t -= (self.weights @ xi_t) / self.weights.sum()  # constant volume (eq. 40)
-        psi_fs = wx * vx + wz * vz - 0.5 * (vx * vx + vz * vz) - gpot[:n1] - mu * big_l[:n1]
-        phi_t = psi_fs + vz * xi_t
-
-        rates = np.concatenate([xi_t, phi_t])
+        sx, sz = kin.spin
+        m_pts = st.m
+        rates = np.empty(2 * n1)
+        vel = np.empty((2, n1))
+        phi_all, big_l, gpot = np.empty(m_pts), np.empty(m_pts), np.empty(m_pts)
+        q_fs, q_wall = np.empty(n1), np.empty(st.wall_slots.size)
+        elen = np.empty(self.mesh.topology.elem_a.size)
+        topo = self.mesh.topology
+        psi_fs = _rates(xi, phi, sol, st.x, st.px, pz, topo.slot_point, topo.elem_a,
+                        topo.elem_b, st.fs_first, st.wall_slots, wn, st.wall_ea, st.wall_eb,
+                        st.d_dx, st.weights, st.compatibility, ux, uz, om, mu, float(fx),
+                        float(fz), float(sx), float(sz), self.tank.fill, chi, rates, vel,
+                        phi_all, big_l, gpot, q_fs, q_wall, elen)
         if not wrench:
             return PlaneEvaluation(rates=rates)
-        w0, hmat, psi_pts = self._wrench(prob, psi_fs, phi_all, big_l, gpot, slot_xy, kin)
-        extra = None if not fields else {"points": point_xy.copy(), "phi": phi_all.copy(),
-                                         "psi": psi_pts}
+        w0, hmat, psi_pts = self._wrench(psi_fs, phi_all, big_l, gpot, kin)
+        extra = None if not fields else {
+            "points": np.column_stack([st.px, pz]), "phi": phi_all, "psi": psi_pts}
         if energy is False:
             return PlaneEvaluation(rates=rates, w0=w0, h=hmat, fields=extra)
         kinetic, potential, area = self._energy(xi, phi_all, q_fs, q_wall, elen, kin)
@@ -461,61 +408,32 @@ class Bem2dLiquid(LiquidModel):
         return float(np.sum(elen / 6.0 * (2 * f[a] * q[a] + f[a] * q[b] + f[b] * q[a]
                                           + 2 * f[b] * q[b])))
 
-    def _wrench(self, prob, psi_fs, phi_all, big_l, gpot, slot_xy, kin):
-        """W0 (3,) and H (3, 3) of the in-plane wrench (f_x, f_z, m_y) on the tank."""
-        m = self.mesh
+    def _wrench(self, psi_fs, phi_all, big_l, gpot, kin):
+        """W0 (3,), H (3, 3) of the in-plane wrench (f_x, f_z, m_y) on the tank, and psi
+        at the points (M, 4) (the pressure problem's solution per load case)."""
+        st = self._stage
         n1 = self.x.size
-        ux, uz = kin.velocity
-        om = kin.omega
-        wall_xy = slot_xy[m.wall_slots]
-        wn = m.wall_normals
+        ux, uz = (float(v) for v in kin.velocity)
+        om = float(kin.omega)
+        wp = self.mesh.topology.slot_point[st.wall_slots]
+        wn = st.wall_normals
         # Neumann data of psi on the walls: (dU/dt + alpha x r).n, dU/dt = a - Omega x U
-        qn = np.empty((m.wall_slots.size, 4))
-        qn[:, 0] = -om * (uz * wn[:, 0] - ux * wn[:, 1])
-        qn[:, 1] = wn[:, 0]
-        qn[:, 2] = wn[:, 1]
-        qn[:, 3] = wall_xy[:, 1] * wn[:, 0] - wall_xy[:, 0] * wn[:, 1]
-        pd = np.zeros((n1, 4))
-        pd[:, 0] = psi_fs
-        _, psi_free = prob.solve(pd, qn)
-        psi_pts = np.vstack([pd, psi_free])
-
-        sp = m.topology.slot_point
-        psi_w = psi_pts[sp[m.wall_slots]]
-        # tangential velocity on each wall side, from phi along the side (t along the
-        # traversal: bottom +x, right wall +z, left wall -z)
-        xi = slot_xy[m.side_slots["right"][-1], 1], slot_xy[m.side_slots["left"][0], 1]
-        ut2 = np.empty(m.wall_slots.size)
-        start = 0
-        for side, d_op, t_vec in (("bottom", self._d_bottom, (1.0, 0.0)),
-                                  ("right", self._d_frac / xi[0], (0.0, 1.0)),
-                                  ("left", -self._d_frac[::-1, ::-1] / xi[1], (0.0, -1.0))):
-            slots = m.side_slots[side]
-            xy = slot_xy[slots]
-            dphi = d_op @ phi_all[sp[slots]]
-            wt = (ux + om * xy[:, 1]) * t_vec[0] + (uz - om * xy[:, 0]) * t_vec[1]
-            ut2[start:start + slots.size] = (dphi - wt) ** 2
-            start += slots.size
-        w2 = (ux + om * wall_xy[:, 1]) ** 2 + (uz - om * wall_xy[:, 0]) ** 2
-        wpt = self._wall_pts
-        rho = self.liquid.density
-        p = -rho * psi_w
-        p[:, 0] = -rho * (psi_w[:, 0] + 0.5 * ut2 - 0.5 * w2 + gpot[wpt]
-                          + self.mu * big_l[wpt])
-        # integrate p n and p (r x n)_y over the wall elements, linear p and r
-        ea, eb = self._wall_ea, self._wall_eb
-        ra, rb = wall_xy[ea], wall_xy[eb]
-        ln = np.hypot(*(rb - ra).T)[:, None]
-        nrm = wn[ea]
-        pa, pb = p[ea], p[eb]
-        f_int = ln * 0.5 * (pa + pb)  # int p dS per element, (E_w, 4)
-        px_int = ln / 6.0 * ((2 * pa + pb) * ra[:, :1] + (pa + 2 * pb) * rb[:, :1])
-        pz_int = ln / 6.0 * ((2 * pa + pb) * ra[:, 1:] + (pa + 2 * pb) * rb[:, 1:])
-        fx = nrm[:, :1] * f_int
-        fz = nrm[:, 1:] * f_int
-        my = nrm[:, :1] * pz_int - nrm[:, 1:] * px_int
-        w = self.tank.depth * np.array([fx.sum(0), fz.sum(0), my.sum(0)])  # (3, 4)
-        return w[:, 0], w[:, 1:], psi_pts
+        qn = np.empty((4, wn.shape[0]))
+        qn[0] = -om * (uz * wn[:, 0] - ux * wn[:, 1])
+        qn[1] = wn[:, 0]
+        qn[2] = wn[:, 1]
+        qn[3] = st.pz[wp] * wn[:, 0] - st.px[wp] * wn[:, 1]
+        pd = np.zeros((4, n1))
+        pd[0] = psi_fs
+        sol = st.solve(qn, pd)
+        out = np.empty((3, 4))
+        m = self.mesh
+        _pressure_loads(sol, psi_fs, phi_all, big_l, gpot, st.px, st.pz,
+                        m.topology.slot_point, st.wall_slots, wn, st.wall_ea, st.wall_eb,
+                        m.n_bottom, m.n_wall, st.d_bottom, st.d_frac, ux, uz, om, self.mu,
+                        self.liquid.density, self.tank.depth, out)
+        psi_pts = np.vstack([pd.T, sol[:, n1:].T])
+        return out[:, 0].copy(), np.ascontiguousarray(out[:, 1:]), psi_pts
 
     # ------------------------------------------------------------------ protocol
     def section_inertia(self, xi: np.ndarray) -> np.ndarray:
@@ -525,28 +443,8 @@ class Bem2dLiquid(LiquidModel):
         The moments of the region under the polygon are exact: per segment, x and xi are
         linear, so int x^k xi^m dx has a closed form (precomputed where it is linear in xi).
         """
-        rho_e = self.liquid.density * self.tank.depth
-        a, b = xi[:-1], xi[1:]
-        d = self._dx
-        area = float(self.weights @ xi)
-        sx = float(self._mom_x @ xi)                                   # int x xi
-        ixx = float(self._mom_xx @ xi)                                 # int x^2 xi
-        sq = a * a + a * b + b * b
-        sz = float(d @ sq) / 6.0                                       # int xi^2 / 2
-        izz = float(d @ ((a + b) * (a * a + b * b))) / 12.0            # int xi^3 / 3
-        x0, x1 = self.x[:-1], self.x[1:]
-        ixz = float(d @ (x0 * (3 * a * a + 2 * a * b + b * b)          # int x xi^2 / 2
-                         + x1 * (a * a + 2 * a * b + 3 * b * b))) / 24.0
-        mass = rho_e * area
-        c = np.array([sx / area, 0.0, sz / area])
-        # second moments about the centre of mass; y spread uniformly over the depth
-        mxx = rho_e * ixx - mass * c[0] ** 2
-        mzz = rho_e * izz - mass * c[2] ** 2
-        mxz = rho_e * ixz - mass * c[0] * c[2]
-        myy = mass * self.tank.depth ** 2 / 12.0
-        inertia = np.array([[myy + mzz, 0.0, -mxz], [0.0, mxx + mzz, 0.0],
-                            [-mxz, 0.0, mxx + myy]])
-        return spatial_inertia(mass, c, inertia)
+        return section_inertia(np.ascontiguousarray(xi, dtype=float), self.x, self._mom_x,
+                               self._mom_xx, self.weights, self._rho_e, self.tank.depth)
 
     def surface(self, state: np.ndarray) -> np.ndarray:
         return np.array(self.split(state)[0], float)
@@ -556,7 +454,11 @@ class Bem2dLiquid(LiquidModel):
         p = np.asarray(probes, float)
         if not p.size:
             return np.zeros((0, self.x.size))
-        return CubicSpline(self.x, np.eye(self.x.size), axis=0)(p - 0.5 * self.tank.width)
+        # the not-a-knot spline of derivative_matrix, as scipy's CubicSpline gives it
+        # (without loading scipy.interpolate: start-up)
+        from .surface import spline_matrices
+
+        return spline_matrices(self.x, p - 0.5 * self.tank.width)[1]
 
     def stable_step(self) -> float:
         """2 / omega_max, omega_max^2 = g pi N / b: the fastest wave the mesh carries
