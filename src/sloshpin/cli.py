@@ -123,7 +123,7 @@ def _run(scenario, out: Path, quiet: bool, plots: bool, html: bool = False,
     """Run, save, plot, animate and report; returns the exit status."""
     from .io.files import RESULT_FILES, clear_outputs, save_result
     from .io.scenario import run
-    from .viz.plots import PLOT_NAMES
+    from .viz.tanks import PLOT_NAMES  # not viz.plots: that loads matplotlib
 
     names = RESULT_FILES + PLOT_NAMES + ("animation.html", "compare.png")
     _check_writable(out, names)

@@ -38,7 +38,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from . import checks
 from .errors import InputError
@@ -494,6 +493,10 @@ class TableMotion(Motion):
         self.planar = poses.shape[1] == 3
         if self.planar and np.any(np.abs(poses[:, 2]) >= math.pi / 2):
             raise InputError(f"{source}: theta must stay in (-pi/2, pi/2) rad")
+        # imported here, not at the top: scipy.interpolate costs ~0.5 s of start-up, and
+        # only a table motion needs it
+        from scipy.interpolate import CubicSpline
+
         bc = "clamped" if clamped else "not-a-knot"
         self._spline = CubicSpline(t, poses, axis=0, bc_type=bc)
         self.t0, self.t1 = float(t[0]), float(t[-1])

@@ -7,7 +7,6 @@ them on request.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -15,31 +14,11 @@ from matplotlib.figure import Figure
 
 from ..housner import HousnerModel, spring_cart_response
 from ..result import Result
-from .tanks import suffixes, tank_views
-
-PLOT_NAMES = ("elevation.png", "surface.png", "wrench.png", "energy.png", "joints.png",
-              "tracking.png", "housner.png")
-"""Every file :func:`plot_result` may write for a run with one tank (see :func:`plot_names`
-for several)."""
-
-TANK_PLOTS = ("elevation.png", "surface.png", "wrench.png")
-"""The figures drawn once per tank: with several tanks, ``elevation-<tank>.png`` etc."""
+from .tanks import PLOT_NAMES, TANK_PLOTS, plot_names, suffixed, tank_views
 
 DPI = 120
 SNAPSHOTS = 6
 SNAPSHOTS_3D = 3  # evenly spread maps of a 3D surface, plus the one of the largest slosh
-
-
-def plot_names(tanks: Sequence[str] = ()) -> tuple[str, ...]:
-    """Every file :func:`plot_result` may write for a run with these tanks (their names, in
-    the result's order): :data:`PLOT_NAMES` for one tank (or none given); for several, the
-    :data:`TANK_PLOTS` of each tank suffixed with its name (``wrench-cup2.png``), then
-    energy.png, joints.png, tracking.png and housner.png."""
-    tanks = list(tanks)
-    if len(tanks) <= 1:
-        return PLOT_NAMES
-    per_tank = [_suffixed(n, s) for s in suffixes(tanks) for n in TANK_PLOTS]
-    return tuple(per_tank) + tuple(n for n in PLOT_NAMES if n not in TANK_PLOTS)
 
 
 def plot_result(result: Result, directory: str | Path | None = None,
@@ -66,11 +45,11 @@ def plot_result(result: Result, directory: str | Path | None = None,
     figures = {}
     for suffix, view in tank_views(result):
         three_d = view.surface_xy is not None
-        figures[_suffixed("elevation.png", suffix)] = (
+        figures[suffixed("elevation.png", suffix)] = (
             _elevation3d if three_d else _elevation)(view, show)
-        figures[_suffixed("surface.png", suffix)] = (
+        figures[suffixed("surface.png", suffix)] = (
             _surface3d if three_d else _surface)(view, show)
-        figures[_suffixed("wrench.png", suffix)] = _wrench(view, show)
+        figures[suffixed("wrench.png", suffix)] = _wrench(view, show)
     figures["energy.png"] = _energy(result, show)
     if result.q is not None:
         figures["joints.png"] = _joints(result, show)
@@ -93,11 +72,6 @@ def plot_result(result: Result, directory: str | Path | None = None,
 
 
 # --------------------------------------------------------------------------- tanks
-def _suffixed(name: str, suffix: str) -> str:
-    stem, ext = name.rsplit(".", 1)
-    return f"{stem}{suffix}.{ext}"
-
-
 def _names(result: Result) -> list[str]:
     """Column names of q: the joints (with .cos/.sin or .x ... for multi-coordinate ones)."""
     if result.structure is not None:
@@ -493,3 +467,8 @@ def plot_comparison(results: dict[str, Result], path: str | Path | None = None,
     if path is not None:
         fig.savefig(Path(path), dpi=DPI)
     return fig
+
+
+# PLOT_NAMES, TANK_PLOTS and plot_names live in tanks (the command line reads them there
+# without loading matplotlib) and are exported from here too
+__all__ = ["PLOT_NAMES", "TANK_PLOTS", "plot_comparison", "plot_names", "plot_result"]

@@ -2,7 +2,9 @@
 
 A result holds its first tank's arrays at the top level and, with several tanks, each tank's
 in ``result.tanks`` (TankResult). :func:`tank_views` gives the per-tank arrays uniformly, and
-:func:`suffixes` the file-name suffixes ("-<name>") that tell several tanks' figures apart.
+:func:`suffixes` the file-name suffixes ("-<name>") that tell several tanks' figures apart;
+:data:`PLOT_NAMES` and :func:`plot_names` the figures' file names (here, not in
+:mod:`~sloshpin.viz.plots`, so that the command line reads them without loading matplotlib).
 """
 
 from __future__ import annotations
@@ -10,6 +12,14 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from types import SimpleNamespace
+
+PLOT_NAMES = ("elevation.png", "surface.png", "wrench.png", "energy.png", "joints.png",
+              "tracking.png", "housner.png")
+"""Every file :func:`~sloshpin.viz.plots.plot_result` may write for a run with one tank (see
+:func:`plot_names` for several)."""
+
+TANK_PLOTS = ("elevation.png", "surface.png", "wrench.png")
+"""The figures drawn once per tank: with several tanks, ``elevation-<tank>.png`` etc."""
 
 FIELDS = ("probe_x", "probe_xy", "probe_elevation", "surface_x", "surface_xy",
           "surface_elevation", "wrench", "volume", "tank", "tank_pose")
@@ -23,6 +33,24 @@ def suffixes(names: Sequence[str]) -> list[str]:
         safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", str(name)).strip("._") or f"tank{k}"
         out.append(f"-{safe}" if f"-{safe}" not in out else f"-{safe}_{k}")
     return out
+
+
+def suffixed(name: str, suffix: str) -> str:
+    """``name`` with ``suffix`` before its extension: ("wrench.png", "-cup") -> wrench-cup.png."""
+    stem, ext = name.rsplit(".", 1)
+    return f"{stem}{suffix}.{ext}"
+
+
+def plot_names(tanks: Sequence[str] = ()) -> tuple[str, ...]:
+    """Every file :func:`~sloshpin.viz.plots.plot_result` may write for a run with these
+    tanks (their names, in the result's order): :data:`PLOT_NAMES` for one tank (or none
+    given); for several, the :data:`TANK_PLOTS` of each tank suffixed with its name
+    (``wrench-cup2.png``), then energy.png, joints.png, tracking.png and housner.png."""
+    tanks = list(tanks)
+    if len(tanks) <= 1:
+        return PLOT_NAMES
+    per_tank = [suffixed(n, s) for s in suffixes(tanks) for n in TANK_PLOTS]
+    return tuple(per_tank) + tuple(n for n in PLOT_NAMES if n not in TANK_PLOTS)
 
 
 def tank_views(result) -> list[tuple[str, SimpleNamespace]]:
