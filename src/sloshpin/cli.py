@@ -12,6 +12,8 @@ a command imports what it needs.
 from __future__ import annotations
 
 import argparse
+import atexit
+import gc
 import sys
 from pathlib import Path
 
@@ -75,6 +77,11 @@ def _add_output_options(p: argparse.ArgumentParser) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
+    # The interpreter's last garbage collections at exit walk every object numba, scipy and
+    # Pinocchio created (0.2 s after a run, a tenth of a short one), and none needs
+    # collecting then: freeze them at exit (once, however often main is called).
+    atexit.unregister(gc.freeze)
+    atexit.register(gc.freeze)
     args = build_parser().parse_args(argv)
     if args.command == "keys":
         return _keys(args)
