@@ -18,6 +18,9 @@ and the 2D BEM), each measured in fresh processes, best of ``--repeat``:
   outside), and the simulated duration divided by it: the whole-process real-time factor
   (beside the loop's own, summary.json's ``real_time_factor``).
 
+Beside each wall time, the process's CPU time (user + system) over the same span: on a busy
+machine the wall times grow with the load, the CPU times much less.
+
 ``--importtime`` adds the heaviest top-level imports of that process (``python -X
 importtime``, cumulative, in one run). Times only: nothing is asserted.
 
@@ -30,6 +33,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -52,18 +56,20 @@ def _child_phases(t_spawn: float, name: str) -> dict:
     from sloshpin.io.scenario import load_scenario
     from sloshpin.liquid import make_liquid
 
-    t_import = time.time()
+    t_import, c_import = time.time(), time.process_time()
     sc = load_scenario(demo_path(name))
-    t_scenario = time.time()
+    t_scenario, c_scenario = time.time(), time.process_time()
     tanks = [(sc.tank, sc.liquid)] if sc.structure is None else [
         (spec.tank, spec.liquid) for spec in sc.structure.system.tanks]
     models = [make_liquid(tank, liquid, sc.simulation) for tank, liquid in tanks]
-    t_model = time.time()
+    t_model, c_model = time.time(), time.process_time()
     for m in models:
         m.preload()
-    t_preload = time.time()
-    return {"import": t_import - t_spawn, "scenario": t_scenario - t_import,
-            "model": t_model - t_scenario, "preload": t_preload - t_model,
+    t_preload, c_preload = time.time(), time.process_time()
+    return {"import": (t_import - t_spawn, c_import),
+            "scenario": (t_scenario - t_import, c_scenario - c_import),
+            "model": (t_model - t_scenario, c_model - c_scenario),
+            "preload": (t_preload - t_model, c_preload - c_model),
             "duration": sc.simulation.duration, "models": [m.name for m in models]}
 
 
@@ -76,12 +82,12 @@ def _child_first_step(t_spawn: float, name: str, out: str) -> dict:
     integrate, first = runs.integrate, []
 
     def timed(*args, **kwargs):
-        first.append(time.time())
+        first.append((time.time() - t_spawn, time.process_time()))
         return integrate(*args, **kwargs)
 
     runs.integrate = timed
     code = cli.main(["demo", name, "--no-plots", "--quiet", "--out", out])
-    return {"first_step": first[0] - t_spawn, "end": time.time() - t_spawn, "exit": code}
+    return {"first_step": first[0], "exit": code}
 
 
 def _spawn(mode: str, name: str, out: str = "") -> dict:
@@ -92,18 +98,20 @@ def _spawn(mode: str, name: str, out: str = "") -> dict:
 
 
 # ---------------------------------------------------------------------------- parent
-def whole_process(name: str, repeat: int) -> tuple[float, dict]:
-    """Best wall time (s) of the whole command, and the last run's summary.json."""
-    best, summary = float("inf"), {}
+def whole_process(name: str, repeat: int) -> tuple[float, float, dict]:
+    """Best wall and CPU times (s) of the whole command, and the last run's summary.json."""
+    wall, cpu, summary = float("inf"), float("inf"), {}
     for _ in range(repeat):
         with tempfile.TemporaryDirectory() as tmp:
-            t0 = time.perf_counter()
+            t0, r0 = time.perf_counter(), resource.getrusage(resource.RUSAGE_CHILDREN)
             subprocess.run(_command() + ["demo", name, "--no-plots", "--quiet", "--out", tmp],
                            check=True, capture_output=True, cwd=tmp)
-            best = min(best, time.perf_counter() - t0)
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            wall = min(wall, time.perf_counter() - t0)
+            cpu = min(cpu, r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
             with open(os.path.join(tmp, "summary.json"), encoding="utf-8") as f:
                 summary = json.load(f)
-    return best, summary
+    return wall, cpu, summary
 
 
 def import_breakdown(name: str, threshold: float = 0.01) -> list[tuple[float, str]]:
@@ -141,27 +149,29 @@ def main():
             print(json.dumps(_child_first_step(t_spawn, name, out)))
         return
 
+    keys = ("import", "scenario", "model", "preload")
     phases = [_spawn("phases", args.demo) for _ in range(args.repeat)]
-    best = {k: min(p[k] for p in phases) for k in ("import", "scenario", "model", "preload")}
-    to_first = min(p["import"] + p["scenario"] + p["model"] + p["preload"] for p in phases)
+    best = {k: [min(p[k][i] for p in phases) for i in (0, 1)] for k in keys}
+    to_first = [min(sum(p[k][i] for k in keys) for p in phases) for i in (0, 1)]
     with tempfile.TemporaryDirectory() as tmp:
         steps = [_spawn("first", args.demo, tmp) for _ in range(args.repeat)]
-    first_step = min(s["first_step"] for s in steps)
-    wall, summary = whole_process(args.demo, args.repeat)
+    first_step = [min(s["first_step"][i] for s in steps) for i in (0, 1)]
+    wall, cpu, summary = whole_process(args.demo, args.repeat)
     duration = phases[0]["duration"]
     print(f"`sloshpin demo {args.demo}` ({', '.join(phases[0]['models'])}; {duration:g} s "
-          f"simulated), best of {args.repeat} fresh processes:")
-    print(f"  python + imports:          {best['import']:6.3f} s")
-    print(f"  scenario:                  {best['scenario']:6.3f} s")
-    print(f"  model build:               {best['model']:6.3f} s")
-    print(f"  numba kernel load:         {best['preload']:6.3f} s   (model.preload(), the "
-          f"first BEM assembly)")
-    print(f"  sum of these:              {to_first:6.3f} s")
-    print(f"  first time step at:        {first_step:6.3f} s   (from the process's start, "
-          f"through the command line)")
-    print(f"  whole process:             {wall:6.3f} s   (`sloshpin demo {args.demo} "
-          f"--no-plots --quiet --out TMP`)")
-    print(f"  whole-process real time:   {duration / wall:6.2f} x  (simulated s per wall s; "
+          f"simulated), best of {args.repeat} fresh processes, wall (CPU) s:")
+    rows = [("python + imports:", best["import"], ""),
+            ("scenario:", best["scenario"], ""),
+            ("model build:", best["model"], ""),
+            ("numba kernel load:", best["preload"], "model.preload(), the first BEM assembly"),
+            ("sum of these:", to_first, ""),
+            ("first time step at:", first_step,
+             "from the process's start, through the command line"),
+            ("whole process:", (wall, cpu),
+             f"sloshpin demo {args.demo} --no-plots --quiet --out TMP")]
+    for label, (w, c), note in rows:
+        print(f"  {label:26s}{w:6.3f} ({c:5.3f})" + (f"   {note}" if note else ""))
+    print(f"  whole-process real time:  {duration / wall:6.2f} x  (simulated s per wall s; "
           f"the loop alone: {summary['real_time_factor']:.2f} x)")
     if args.importtime:
         print("  heaviest top-level imports (cumulative, one process):")
