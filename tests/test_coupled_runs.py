@@ -171,7 +171,8 @@ def test_spring_cart_frozen_and_removed_liquid(cart_small, mode, model):
     oracle = ct.response(ct.spring_cart(g=G, model=model), res.t, [0.002])
     assert _err(res, oracle, 0.002) < 1e-3
     bem = cart_small[20]
-    assert np.abs(res.q[:, 0] - bem.q[:, 0]).max() > 0.3 * 0.002    # sloshing matters here
+    # sloshing matters here (the runs' default steps differ: compare at res's times)
+    assert np.abs(res.q[:, 0] - np.interp(res.t, bem.t, bem.q[:, 0])).max() > 0.3 * 0.002
     w = ct.natural_frequencies(ct.spring_cart(g=G, C=0.0, model=model))[0]
     assert w == pytest.approx({"rigid": 4.8337, "none": 7.4953}[model], abs=1e-4)
 
@@ -207,9 +208,10 @@ def _drift(res, e_rest):
 
 def test_spring_cart_energy_is_conserved():
     s = _cart(c=0.0, damping=0.0)
-    drift = {}
-    for n in (20, 40):
-        res = _run(s, [0.02], elements=n, smoothing=0)
+    drift, dt = {}, None
+    for n in (40, 20):  # N = 20 at N = 40's default step: the order is the mesh's
+        res = _run(s, [0.02], elements=n, smoothing=0, dt=dt)
+        dt = res.summary["time_step"]
         assert res.status == "completed", res.message
         e0 = res.energy[0].sum() - _rest_energy(s, n)
         assert e0 == pytest.approx(0.5 * 20000.0 * 0.02 ** 2, rel=1e-9)   # the spring's 4 J
@@ -221,9 +223,10 @@ def test_spring_cart_energy_is_conserved():
 
 def test_pendulum_energy_is_conserved():
     s = _pendulum(c=0.0, damping=0.0)
-    drift = {}
-    for n in (20, 40):
-        res = _run(s, [math.radians(5.0)], elements=n, smoothing=5)
+    drift, dt = {}, None
+    for n in (40, 20):  # N = 20 at N = 40's default step: the order is the mesh's
+        res = _run(s, [math.radians(5.0)], elements=n, smoothing=5, dt=dt)
+        dt = res.summary["time_step"]
         assert res.status == "completed", res.message
         drift[n] = _drift(res, _rest_energy(s, n))
     # the README's 0.06 % at N = 40 (measured 0.035 %); 0.5 % at N = 20 (0.23 %)
@@ -295,7 +298,7 @@ def paper_pendulum():
     sc = sloshpin.load_scenario(demo_path("pendulum"))
     st = sc.structure
     assert st.q0 == [pytest.approx(math.radians(-26.0))] and sc.initial.surface == "level"
-    assert sc.simulation.dt == 0.0037 and sc.simulation.smoothing_every == 1
+    assert sc.simulation.dt == 0.0074 and sc.simulation.smoothing_every == 1
     assert st.system.joints["pivot"].pin_coefficient == 0.4
     assert st.system.liquid.damping == 0.15
     sim = replace(sc.simulation, elements=20)

@@ -59,7 +59,7 @@ def test_minimal_scenario_gives_the_defaults(tmp_path):
     assert (sc.initial.surface, sc.initial.velocity) == ("flat", "with-tank")
     assert sc.simulation.duration == 10.0 and sc.simulation.dt is None
     assert (sc.simulation.method, sc.simulation.elements, sc.simulation.gravity) == \
-        ("rk4", 40, 9.81)
+        ("rk4", None, 9.81)  # None: the elements are chosen from the tank
     assert sc.output.probes == () and sc.output.plots is True
     assert sc.source == tmp_path / "s.toml"
 

@@ -3,6 +3,7 @@ messages come from the settings dataclasses and :mod:`sloshpin.io.schema`."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
@@ -10,7 +11,7 @@ import pytest
 import sloshpin
 from sloshpin.cli import main
 from sloshpin.io import schema
-from sloshpin.runs import STEPS_PER_PERIOD, time_step
+from sloshpin.runs import STEPS_PER_PERIOD, smoothing_steps, time_step
 from sloshpin.settings import key_docs
 
 README = Path(__file__).resolve().parents[1] / "README.md"
@@ -26,15 +27,25 @@ def test_readme_key_tables_are_the_generated_ones():
 
 
 def test_the_default_time_step_is_the_one_documented():
-    """The key text says T_1 / 50; the code must use it (it once said / 100, used / 50)."""
+    """The key texts say min(T_1 / 30, 1 / omega_max) and smoothing every T_1 / 10; the code
+    must use them (the step's text once said / 100 while the code used / 50)."""
     dt_doc = next(d for d in key_docs(sloshpin.Simulation) if d.name == "dt")
-    assert dt_doc.default == f"T_1 / {STEPS_PER_PERIOD}"
-    tank = sloshpin.Tank(width=1.0, height=1.0, depth=1.0, fill=0.5)
-    liquid = sloshpin.make_liquid(tank, sloshpin.Liquid(), sloshpin.Simulation(gravity=9.8))
-    assert time_step(sloshpin.Simulation(gravity=9.8), liquid) == pytest.approx(
-        liquid.first_period() / 50, rel=1e-12)
+    assert dt_doc.default == f"min(T_1 / {STEPS_PER_PERIOD}, 1 / omega_max)"
+    assert "omega_max^2 = g pi elements / width" in dt_doc.allowed
+    # the mesh's cap binds at 40 elements, T_1 / 30 at 16 in a deep tank
+    for fill, n in ((0.5, 40), (1.0, 16)):
+        tank = sloshpin.Tank(width=1.0, height=2.0, depth=1.0, fill=fill)
+        sim = sloshpin.Simulation(gravity=9.8, elements=n)
+        liquid = sloshpin.make_liquid(tank, sloshpin.Liquid(), sim)
+        omega_max = math.sqrt(9.8 * math.pi * n / 1.0)
+        expected = min(liquid.first_period() / 30, 1.0 / omega_max)
+        assert time_step(sim, liquid) == pytest.approx(expected, rel=1e-12)
+        assert (expected == 1.0 / omega_max) == (n == 40)
+        dt = time_step(sim, liquid)
+        assert smoothing_steps(sim, liquid, dt) == max(1, round(liquid.first_period() / 10 / dt))
     smoothing = next(d for d in key_docs(sloshpin.Simulation) if d.name == "smoothing_every")
-    assert smoothing.default == str(sloshpin.Simulation().smoothing_every)
+    assert smoothing.default == "T_1 / 10 in time" and sloshpin.Simulation().smoothing_every is None
+    assert smoothing_steps(sloshpin.Simulation(smoothing_every=3), liquid, 0.01) == 3
 
 
 def test_keys_command_lists_every_table(capsys):

@@ -35,7 +35,12 @@ from .structure.kinematics import tank_frame_state, tilt_from_upright
 PLANAR_WARNING = 0.2  # planar_motion_error above which a 2D liquid's premise is strained
 TILT_WARNING = 30.0  # degrees: a tank that starts this far from upright is likely mis-mounted
 PROGRESS_DELAY = 2.0  # s of wall time before the progress bar shows
-STEPS_PER_PERIOD = 50  # default steps per first sloshing period (and per forcing period)
+STEPS_PER_PERIOD = 30  # default steps per forcing period (as per bem2d's first mode)
+SMOOTHING_PER_PERIOD = 10  # default smoothing passes per first sloshing period
+# the default step's share of the stable one (2 / omega_max): omega_max dt <= 1, where
+# RK4's dissipation of the mesh's shortest waves stays small (a spring cart's total energy:
+# 0.03 % over 10 s at 1, 0.14 % at 1.4; a sprung cart in a shallow tank blew up at 1.86)
+STABLE_FRACTION = 0.5
 STRUCTURE_STEPS = 25  # default steps per period of the structure's stiffest spring
 MIN_STEPS_PER_FORCING = 10  # fewer steps per forcing period than this do not resolve it
 
@@ -52,19 +57,30 @@ def _waves(liquid: LiquidModel | Sequence[LiquidModel]) -> list[LiquidModel]:
 
 def time_step(simulation: Simulation, liquid: LiquidModel | Sequence[LiquidModel],
               motion: Motion | None = None) -> float:
-    """The time step of a run, s: ``simulation.dt``, or by default T_1 / 50 (modal3d:
-    T_1 / 25, the model's ``steps_per_period``), shortened to
-    the model's stable step (RK4), to a 50th of the shortest forcing period and to a 20th
-    of the duration (so an absurd geometry still takes steps). With several tanks (a list
-    of models), T_1 and the stable step are the shortest of any tank's with a free surface
-    (a frozen or absent liquid has no waves to resolve)."""
+    """The time step of a run, s: ``simulation.dt``, or by default T_1 / 30 (modal3d:
+    T_1 / 25, the model's ``steps_per_period``), shortened to half the model's stable
+    step (omega_max dt <= 1), to a 30th of the shortest forcing period and to a 20th of the duration
+    (so an absurd geometry still takes steps). With several tanks (a list of models), T_1
+    and the stable step are the shortest of any tank's with a free surface (a frozen or
+    absent liquid has no waves to resolve)."""
     if simulation.dt is not None:
         return simulation.dt
     models = _waves(liquid)
     forcing = motion.shortest_period if motion is not None else math.inf
     return min(min(m.first_period() / m.steps_per_period for m in models),
-               min(m.stable_step() for m in models),
+               STABLE_FRACTION * min(m.stable_step() for m in models),
                forcing / STEPS_PER_PERIOD, simulation.duration / 20.0)
+
+
+def smoothing_steps(simulation: Simulation, liquid: LiquidModel | Sequence[LiquidModel],
+                    dt: float) -> int:
+    """Steps between smoothing passes: ``simulation.smoothing_every``, or by default the
+    whole number of steps nearest to T_1 / 10 (at least one), so that the smoothing acts
+    at the same times whatever the step (a run at half the step smooths as often in time)."""
+    if simulation.smoothing_every is not None:
+        return simulation.smoothing_every
+    period = min(m.first_period() for m in _waves(liquid))
+    return max(1, round(period / SMOOTHING_PER_PERIOD / dt)) if math.isfinite(period) else 0
 
 
 def spring_period(system: System, q0: np.ndarray) -> float:
@@ -100,7 +116,7 @@ def _steps(sim: Simulation, liquid: LiquidModel | Sequence[LiquidModel], output:
     count = sim.duration / dt
     if count > MAX_STEPS:
         raise InputError(f"simulation.duration = {sim.duration:g} s takes {count:.3g} steps "
-                         f"of {dt:.3g} s (the default step, T_1 / 50 or less); at most "
+                         f"of {dt:.3g} s (the default step, T_1 / 30 or less); at most "
                          f"{MAX_STEPS:.0e} are allowed (a longer run takes days): shorten "
                          f"simulation.duration or give a longer simulation.dt")
     n_steps = max(1, math.ceil(count - 1e-9))
@@ -121,6 +137,13 @@ def _progress(total: float, enabled: bool):
                 bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}<{remaining}]")
 
 
+def _elements(liquid: LiquidModel | Sequence[LiquidModel]) -> str:
+    """The models' free-surface element counts, for messages."""
+    counts = sorted({m.parameters()["elements"]["surface"] for m in _models(liquid)
+                     if "elements" in m.parameters()})
+    return " / ".join(str(c) for c in counts) or "no"
+
+
 RK4_LIMIT = 2.83  # |omega dt| beyond which classical RK4 amplifies an oscillation
 
 
@@ -135,7 +158,7 @@ def _blame_the_step(outcome: Outcome, liquid: LiquidModel | Sequence[LiquidModel
     if b is None or isinstance(b, Spill) or sim.method != "rk4" or dt <= limit:
         return outcome
     reason = (f"{b.reason}; but simulation.dt = {dt:.3g} s is beyond RK4's stability limit "
-              f"for this mesh ({limit:.3g} s at simulation.elements = {sim.elements}), so the "
+              f"for this mesh ({limit:.3g} s at {_elements(liquid)} free-surface elements), so the "
               f"blow-up is most likely numerical: a smaller simulation.dt will tell")
     nb = Breakdown(b.t, reason)
     return Outcome(outcome.status, nb, nb.message, outcome.t)
@@ -156,7 +179,8 @@ def _integrate(problem, liquid: LiquidModel | Sequence[LiquidModel], sim: Simula
         outcome = integrate(problem, y0, dt, n_steps, every, method=sim.method,
                             rtol=sim.tolerance,
                             atol=sim.tolerance * min(m.tank.fill for m in models),
-                            smoothing_every=sim.smoothing_every, samples=samples,
+                            smoothing_every=smoothing_steps(sim, models, dt),
+                            samples=samples,
                             bar=_progress(sim.duration, progress), callback=callback)
     return samples, _blame_the_step(outcome, models, sim, dt), time.perf_counter() - wall0
 
@@ -341,7 +365,8 @@ def check_forcing(motion: Motion, sim: Simulation, dt: float, liquid: LiquidMode
         raise InputError(
             f"motion.period = {motion.shortest_period:g} s: the period must be at least that "
             f"of the shortest wave the liquid's mesh carries, {shortest_wave:.3g} s at "
-            f"simulation.elements = {sim.elements} (more elements carry shorter waves)")
+            f"{_elements(liquid)} free-surface elements (simulation.elements: more elements "
+            f"carry shorter waves)")
     if motion.shortest_period < MIN_STEPS_PER_FORCING * dt:
         raise InputError(
             f"motion.period = {motion.shortest_period:g} s is shorter than "

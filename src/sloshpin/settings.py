@@ -138,47 +138,55 @@ class Simulation:
     Attributes:
         duration: simulated time, s (> 0).
         dt: time step, s, for method "rk4"; None gives the default of
-            :func:`sloshpin.runs.time_step` (T_1 / 50, shortened where RK4's stability, the
+            :func:`sloshpin.runs.time_step` (T_1 / 30, shortened where RK4's stability, the
             forcing or the duration needs it). For the adaptive methods, the interval between
             smoothing passes and state checks.
         method: "rk4" (classical fixed-step Runge-Kutta) or a scipy ``solve_ivp`` method.
         tolerance: relative tolerance of the adaptive methods (absolute: tolerance times the
             fill depth).
-        elements: free-surface elements N of the BEM.
+        elements: free-surface elements N of the BEM; None chooses them from the tank
+            (:func:`sloshpin.liquid.bem2d.default_elements`).
         modes: modal3d's highest mode index per family.
         gravity: g, m/s^2, along the world's -z axis.
-        smoothing_every: apply the paper's smoothing every this many steps (0: never).
+        smoothing_every: apply the paper's smoothing every this many steps (0: never);
+            None: every T_1 / 10 of simulated time.
         max_slope: stop when |dxi/dx| exceeds this (an Eulerian surface cannot overturn).
     """
 
     duration: float = key(10.0, units="s", allowed="> 0")
-    dt: float | None = key(None, units="s", shown="T_1 / 50", allowed=(
+    dt: float | None = key(None, units="s", shown="min(T_1 / 30, 1 / omega_max)", allowed=(
         "> 0; the time step of `\"rk4\"`, shortened so that `duration` is a whole number of "
         "steps (T_1 = 2 pi / omega_1, the first sloshing period; modal3d: T_1 / 25). The "
-        "default is also "
-        "shortened to 2 / omega_max, omega_max^2 = g pi elements / width, where RK4's "
-        "stability needs it, to a 50th of the shortest period of a harmonic motion, to a 25th "
-        "of the shortest period of a structure's joint springs (with the still liquid), and "
-        "to duration / 20. For the adaptive methods, the interval at which the integrator is "
-        "restarted and the state checked; smoothing counts these intervals"))
+        "default is also shortened to 1 / omega_max, omega_max^2 = g pi elements / width "
+        "(T_1 / 41 at 40 elements, fill / width 0.5), where RK4's damping of the mesh's "
+        "shortest waves needs it, to a 30th of the shortest period "
+        "of a harmonic motion, to a 25th of the shortest period of a structure's joint "
+        "springs (with the still liquid), and to duration / 20. For the adaptive methods, "
+        "the interval at which the integrator is restarted and the state checked; smoothing "
+        "counts these intervals"))
     method: str = key("rk4", units="-", allowed=(
         '`"rk4"` (classical fixed-step Runge-Kutta) or a scipy `solve_ivp` method: `"RK45"`, '
         '`"DOP853"` (explicit), `"Radau"`, `"BDF"`, `"LSODA"` (implicit)'))
     tolerance: float = key(1e-6, units="-", allowed=(
         "0 < tolerance <= 0.1; relative tolerance of the adaptive methods (absolute: "
         "tolerance * fill)"))
-    elements: int = key(40, units="-", allowed=(
-        f"integer 8 to {MAX_ELEMENTS}; free-surface elements N (the bottom gets N too; each "
-        "wall the free-surface spacing over the still depth, at least 0.4 N, graded finer "
-        "towards the free surface)"))
+    elements: int | None = key(None, units="-", shown="from the tank", allowed=(
+        f"integer 8 to {MAX_ELEMENTS}; free-surface elements N of the BEM (the bottom gets N "
+        "too; each wall the free-surface spacing over the still depth, at least 0.4 N, "
+        "graded finer towards the free surface). The default is chosen from the tank: 40 for "
+        "fill / width >= 0.5, 40 sqrt(0.5 width / fill) for a shallower tank (64 at 0.2; "
+        "README: Accuracy and speed)"))
     modes: int = key(24, units="-", allowed=(
         "integer 1 to 200; modal3d only: the highest mode index per family (box: modes (m, n) "
         "with m, n up to it; cylinder: the first `modes` radial zeros for each azimuthal order "
         "m = 0 to 4). The default keeps the loads within 0.1 % of the converged ones"))
     gravity: float = key(9.81, units="m/s^2", allowed=(
         "> 0, along the world's -z axis (the paper's cases use 9.8)"))
-    smoothing_every: int = key(5, units="steps", allowed=(
-        "integer >= 0; apply the paper's smoothing every this many steps, 0 = never"))
+    smoothing_every: int | None = key(None, units="steps", shown="T_1 / 10 in time",
+                                      allowed=(
+        "integer >= 0; apply the paper's smoothing every this many steps, 0 = never. The "
+        "default smooths every T_1 / 10 of simulated time (a whole number of steps, at least "
+        "one), so that the smoothing does not change with the time step"))
     max_slope: float = key(5.0, units="-", allowed=(
         "> 0; stop when the surface slope \\|dxi/dx\\| exceeds it"))
 
@@ -199,11 +207,13 @@ class Simulation:
         checks.choice("simulation.method", self.method, METHODS)
         object.__setattr__(self, "tolerance", checks.number(
             "simulation.tolerance", self.tolerance, 0.0, 0.1, lo_open=True))
-        checks.integer("simulation.elements", self.elements, 8, MAX_ELEMENTS)
+        if self.elements is not None:
+            checks.integer("simulation.elements", self.elements, 8, MAX_ELEMENTS)
         checks.integer("simulation.modes", self.modes, 1, MAX_MODES)
         object.__setattr__(self, "gravity",
                            checks.positive("simulation.gravity", self.gravity, "m/s^2"))
-        checks.integer("simulation.smoothing_every", self.smoothing_every, 0, 10**9)
+        if self.smoothing_every is not None:
+            checks.integer("simulation.smoothing_every", self.smoothing_every, 0, 10**9)
         object.__setattr__(self, "max_slope",
                            checks.positive("simulation.max_slope", self.max_slope))
 

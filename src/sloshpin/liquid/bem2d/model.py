@@ -20,6 +20,7 @@ Omega x r = omega (z, -x) and the moment of a force f at r is z f_x - x f_z.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -44,30 +45,61 @@ MAX_WALL_ELEMENTS = 4000  # per wall; more would take gigabytes for the BEM matr
 MIN_ASPECT, MAX_ASPECT = 0.01, 100.0
 
 
+BASE_ELEMENTS = 40  # the default N of a tank at least half as deep as it is wide
+
+
+def default_elements(tank: Tank) -> int:
+    """The default free-surface elements N for ``tank``: 40, or 40 sqrt(0.5 / (h / b)) in
+    a tank shallower than half its width (h the still depth, b the width).
+
+    Measured (benchmarks/convergence_grid.py, README: Accuracy and speed): the BEM's error
+    falls as N^-2.1 and grows as the tank gets shallower (at N = 40, swayed near resonance,
+    the wall elevations are 0.4 % off the converged ones at h / b = 0.5 and 0.77 % at 0.2):
+    with this N the probe elevations and the wrench of a smooth start stay within 0.5 % of
+    their peaks of a run at twice the resolution and half the step over
+    0.2 <= h / b <= 1.5.
+    """
+    ratio = tank.fill / tank.width
+    n = BASE_ELEMENTS * math.sqrt(0.5 / ratio) if ratio < 0.5 else BASE_ELEMENTS
+    return int(min(MAX_ELEMENTS, math.ceil(n - 1e-9)))
+
+
 @dataclass(frozen=True)
 class Discretisation:
     """BEM resolution.
 
     Attributes:
-        elements: free-surface elements N (>= 8); the nodes are evenly spaced in x.
+        elements: free-surface elements N (>= 8); the nodes are evenly spaced in x. None:
+            :func:`default_elements` of the tank (:meth:`resolved`).
         wall_elements: elements on each side wall; None gives the free-surface spacing
             over the still depth, and at least 0.4 N (a shallow tank's impulsive mass needs
-            them: at h/b = 0.2, N = 40, m_0 is 0.81 % off with 8, 0.42 % with 16).
+            them: at h/b = 0.2, N = 40, m_0 is 0.81 % off with 8, 0.42 % with 16). They are
+            graded towards the surface (spacing there half the mean). Fewer, graded
+            geometrically from the surface, keep the waves (probes within 0.1 % at h/b = 0.5)
+            but not the impulsive pressure, which spans the depth (m_0 0.4 % off instead of
+            0.14 %): measured, and not done.
         bottom_elements: elements on the bottom; None gives N.
         compatibility: correct the free-surface flux so the net boundary flux is zero (eq. 40).
     """
 
-    elements: int = 40
+    elements: int | None = None
     wall_elements: int | None = None
     bottom_elements: int | None = None
     compatibility: bool = True
 
     def __post_init__(self) -> None:
-        checks.integer("simulation.elements", self.elements, 8, MAX_ELEMENTS)
+        if self.elements is not None:
+            checks.integer("simulation.elements", self.elements, 8, MAX_ELEMENTS)
         for name in ("wall_elements", "bottom_elements"):
             v = getattr(self, name)
             if v is not None:
                 checks.integer(f"simulation.{name}", v, 2, MAX_WALL_ELEMENTS)
+
+    def resolved(self, tank: Tank) -> Discretisation:
+        """This resolution with ``elements`` given: the default for ``tank`` if it is not."""
+        if self.elements is not None:
+            return self
+        return dataclasses.replace(self, elements=default_elements(tank))
 
     def wall_count(self, tank: Tank) -> int:
         """Elements on each side wall for ``tank``; InputError if absurdly many."""
@@ -79,7 +111,7 @@ class Discretisation:
                 f"{tank.fill:g} m, tank.width = {tank.width:g} m)")
         if self.wall_elements is not None:
             return self.wall_elements
-        n = self.elements
+        n = self.resolved(tank).elements
         count = max(math.ceil(0.4 * n), round(ratio * n)) if ratio * n < 1e9 else math.inf
         if count > MAX_WALL_ELEMENTS:
             raise InputError(
@@ -159,10 +191,11 @@ class Bem2dLiquid(LiquidModel):
 
     name = "bem2d"
     planar = True
+    steps_per_period = 30  # RK4 at T_1 / 30: within 0.1 % of the converged step (README)
 
     def __init__(self, tank: Tank, liquid: Liquid, gravity: float = 9.81,
                  discretisation: Discretisation | None = None, max_slope: float = 5.0):
-        disc = discretisation or Discretisation()
+        disc = (discretisation or Discretisation()).resolved(tank)
         self.tank, self.liquid, self.gravity, self.disc = tank, liquid, float(gravity), disc
         self._max_slope = float(max_slope)
         b = tank.width
@@ -276,6 +309,14 @@ class Bem2dLiquid(LiquidModel):
         y = np.concatenate([np.full(self.x.size, self.tank.fill), np.zeros(self.x.size)])
         self.evaluate_plane(y, PlaneKinematics(np.zeros(2), 0.0, np.array([0.0, -1.0])),
                             wrench=True)
+
+    def system_matrix(self, state: np.ndarray) -> np.ndarray:
+        """The dense BEM matrix (M, M) that a stage at ``state`` factorises (a copy): the
+        unit of cost that benchmarks/speed.py counts in (one LU of it)."""
+        self._stage.factor(self.split(state)[0])
+        gt, kt = self._stage.work.gt, self._stage.work.kt
+        m = self.mesh
+        return np.hstack([-gt[m.surface_slots].T, kt[m.free_points].T])
 
     def smooth(self, y: np.ndarray) -> np.ndarray:
         """Apply the paper's smoothing to xi and Phi, keeping the volume."""

@@ -52,21 +52,6 @@ def _mixed_matrix(gt, kt, surface_slots, n1, at):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, fastmath=True)
-def _mixed_rhs(gt, kt, wall_slots, q_wall, phi_surface, out):  # pragma: no cover - compiled
-    """out[c] = G_n q_wall[c] - K_d phi_surface[c] for each load case c: q_wall (C, W) at
-    the wall slots, phi_surface (C, N + 1) at the surface points; out (C, M)."""
-    out[:, :] = 0.0
-    for c in range(out.shape[0]):
-        o = out[c]
-        for w in range(wall_slots.size):
-            qw = q_wall[c, w]
-            if qw != 0.0:
-                o += qw * gt[wall_slots[w]]
-        for p in range(phi_surface.shape[1]):
-            o -= phi_surface[c, p] * kt[p]
-
-
-@numba.njit(cache=True, fastmath=True)
 def _rates(xi, phi, sol, x, px, pz, slot_point, elem_a, elem_b, fs_first, wall_slots,
            wall_normals, wall_ea, wall_eb, d_dx, weights, compatibility, ux, uz, om, mu,
            fx, fz, sx, sz, fill, chi, rates, vel, phi_all, big_l, gpot, q_fs, q_wall,
@@ -261,6 +246,15 @@ class TankStage:
         self.work = LayerWork(self.m, topo.slot_point.size)
         self._at = np.empty((self.m, self.m))
         self._kn = np.empty((self.m, self.m))
+        # wall slots in traversal order: bottom and right wall (slots 0 .. k - 1), then the
+        # left wall (a contiguous range at the end)
+        k = mesh.n_bottom + mesh.n_wall + 2
+        ws = mesh.wall_slots
+        if not (np.array_equal(ws[:k], np.arange(k))
+                and np.array_equal(ws[k:], np.arange(ws[k], ws[k] + ws.size - k))):
+            raise AssertionError("TankMesh's wall slots are not in traversal order")
+        self._first_walls = k
+        self._left_slots = slice(int(ws[k]), int(ws[k]) + ws.size - k)
         self.lu = self.piv = None
 
     def factor(self, xi: np.ndarray) -> None:
@@ -277,8 +271,13 @@ class TankStage:
     def solve(self, q_wall: np.ndarray, phi_surface: np.ndarray) -> np.ndarray:
         """The mixed problem for load cases q_wall (C, W), phi_surface (C, N + 1): (C, M),
         q at the surface slots then phi at the other points."""
-        rhs = np.empty((q_wall.shape[0], self.m))
-        _mixed_rhs(self.work.gt, self.work.kt, self.wall_slots, q_wall, phi_surface, rhs)
+        gt, kt = self.work.gt, self.work.kt
+        # G_n q - K_d phi as three products over contiguous rows: the bottom's and the
+        # right wall's slots come first in the traversal, the left wall's last
+        k = self._first_walls
+        rhs = q_wall[:, :k] @ gt[:k]
+        rhs += q_wall[:, k:] @ gt[self._left_slots]
+        rhs -= phi_surface @ kt[:self.n1]
         x, info = dgetrs(self.lu, self.piv, rhs.T, overwrite_b=1)
         return x.T
 
