@@ -493,8 +493,8 @@ class TableMotion(Motion):
         self.planar = poses.shape[1] == 3
         if self.planar and np.any(np.abs(poses[:, 2]) >= math.pi / 2):
             raise InputError(f"{source}: theta must stay in (-pi/2, pi/2) rad")
-        # imported here, not at the top: scipy.interpolate costs ~0.5 s of start-up, and
-        # only a table motion needs it
+        # imported here, not at the top (start-up): only a table motion needs
+        # scipy.interpolate, 0.15 s beyond what a run needs of scipy
         from scipy.interpolate import CubicSpline
 
         bc = "clamped" if clamped else "not-a-knot"
