@@ -19,7 +19,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from .errors import Breakdown, Spill
 
@@ -105,6 +104,8 @@ def integrate(problem, y: np.ndarray, dt: float, n_steps: int, every: int, *,
                 k4 = rates(t1, y + dt * k3)
                 y_new = y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
             else:
+                from scipy.integrate import solve_ivp  # start-up: only the adaptive methods
+
                 sol = solve_ivp(rates, (t0, t0 + dt), y, method=method, rtol=rtol, atol=atol)
                 if not sol.success:
                     raise Breakdown(t0, f"the {method} integrator failed: {sol.message}")

@@ -10,8 +10,16 @@ from ..params import Liquid, Tank
 from ..settings import Simulation
 from .base import Evaluation, LiquidModel, Report, TankKinematics
 from .bem2d import Bem2dLiquid, Discretisation
-from .modal3d import Modal3dLiquid
 from .rigid import FrozenLiquid, NoLiquid
+
+
+def __getattr__(name: str):
+    # start-up: modal3d (and the scipy modules it needs) loads when it is first used
+    if name == "Modal3dLiquid":
+        from .modal3d import Modal3dLiquid
+
+        return Modal3dLiquid
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def make_liquid(tank: Tank, liquid: Liquid, simulation: Simulation | None = None
@@ -22,6 +30,8 @@ def make_liquid(tank: Tank, liquid: Liquid, simulation: Simulation | None = None
         raise InputError("liquid.model = 'bem2d' is a section of a box: a tank.shape = "
                          "'cylinder' needs liquid.model = 'modal3d' (linear 3D potential flow)")
     if liquid.model == "modal3d":
+        from .modal3d import Modal3dLiquid
+
         return Modal3dLiquid(tank, liquid, sim.gravity, modes=sim.modes)
     if liquid.model == "bem2d":
         return Bem2dLiquid(tank, liquid, sim.gravity, Discretisation(elements=sim.elements),

@@ -307,8 +307,9 @@ class Bem2dLiquid(LiquidModel):
         """Load the compiled kernels now (a fraction of a second from numba's cache, the
         first time in a process), so that it is not charged to the first time step."""
         y = np.concatenate([np.full(self.x.size, self.tank.fill), np.zeros(self.x.size)])
-        self.evaluate_plane(y, PlaneKinematics(np.zeros(2), 0.0, np.array([0.0, -1.0])),
-                            wrench=True)
+        # a turning tank and the wrench: every kernel a stage may call
+        self.evaluate(y, TankKinematics(np.zeros(3), np.array([0.0, 0.1, 0.0]),
+                                        np.array([0.0, 0.0, -self.gravity])), wrench=True)
 
     def system_matrix(self, state: np.ndarray) -> np.ndarray:
         """The dense BEM matrix (M, M) that a stage at ``state`` factorises (a copy): the
