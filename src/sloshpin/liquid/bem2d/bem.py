@@ -139,12 +139,13 @@ def layer_integrals(px, pz, log_r2, theta, slot_point, elem_a, elem_b, gt, kt
 
 
 class LayerWork:
-    """Buffers for :func:`layers` on M points and S slots, reused from stage to stage."""
+    """Buffers for :func:`layers` on M points and S slots, reused from stage to stage: the
+    pairs' dx, then dz turned into the angles and r^2 into its logarithm in place (a
+    stage's working set then fits a core's cache better)."""
 
     def __init__(self, n_points: int, n_slots: int):
         m = n_points
-        self.dx, self.dz, self.r2 = np.empty((m, m)), np.empty((m, m)), np.empty((m, m))
-        self.log_r2, self.theta = np.empty((m, m)), np.empty((m, m))
+        self.dx, self.theta, self.log_r2 = np.empty((m, m)), np.empty((m, m)), np.empty((m, m))
         self.gt, self.kt = np.empty((n_slots, m)), np.empty((m, m))
 
 
@@ -158,9 +159,9 @@ def layers(topo: Topology, px: np.ndarray, pz: np.ndarray, work: LayerWork | Non
     than scalar calls in compiled loops); the buffers of ``work`` are overwritten.
     """
     w = work or LayerWork(topo.n_points, topo.slot_point.size)
-    pair_geometry(px, pz, w.dx, w.dz, w.r2)
-    np.log(w.r2, out=w.log_r2)
-    np.arctan2(w.dz, w.dx, out=w.theta)
+    pair_geometry(px, pz, w.dx, w.theta, w.log_r2)
+    np.log(w.log_r2, out=w.log_r2)
+    np.arctan2(w.theta, w.dx, out=w.theta)
     layer_integrals(px, pz, w.log_r2, w.theta, topo.slot_point, topo.elem_a, topo.elem_b,
                     w.gt, w.kt)
     return w.gt, w.kt

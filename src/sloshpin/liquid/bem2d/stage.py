@@ -22,6 +22,11 @@ from scipy.linalg.lapack import dgetrf, dgetrs
 from .bem import LayerWork, layers
 from .mesh import TankMesh
 
+# the Neumann problem's iterative refinement: residual (max norm) over the right-hand
+# side's, reached within this many sweeps, or the matrix is factorised again
+NEUMANN_TOLERANCE = 1e-14
+NEUMANN_SWEEPS = 4
+
 
 @numba.njit(cache=True)
 def _point_heights(xi, n_bottom, frac, pz):  # pragma: no cover - compiled
@@ -246,6 +251,7 @@ class TankStage:
         self.work = LayerWork(self.m, topo.slot_point.size)
         self._at = np.empty((self.m, self.m))
         self._kn = np.empty((self.m, self.m))
+        self._kn_lu = self._kn_piv = None  # the last factors of the Neumann matrix
         # wall slots in traversal order: bottom and right wall (slots 0 .. k - 1), then the
         # left wall (a contiguous range at the end)
         k = mesh.n_bottom + mesh.n_wall + 2
@@ -283,14 +289,32 @@ class TankStage:
 
     def neumann(self, q: np.ndarray) -> np.ndarray:
         """phi at all points (mean zero) for dphi/dn = ``q`` (S,) everywhere, with the
-        current G and K (a rank-one term removes K's constant null space)."""
+        current G and K (a rank-one term removes K's constant null space).
+
+        The boundary moves little from stage to stage, so the matrix is factorised again
+        only when iterative refinement with the last factors does not bring the residual
+        to NEUMANN_TOLERANCE of the right-hand side within NEUMANN_SWEEPS sweeps (each a
+        product and a back-substitution, a tenth of an LU): the solution is the direct
+        solve's to round-off either way.
+        """
         a = self._kn
         np.add(self.work.kt, 1.0 / self.m, out=a)  # K^T in C order: K in Fortran order
-        lu, piv, info = dgetrf(a.T, overwrite_a=1)
+        rhs = q @ self.work.gt
+        scale = np.abs(rhs).max()
+        if self._kn_lu is not None and scale > 0.0:
+            x, _ = dgetrs(self._kn_lu, self._kn_piv, rhs)
+            for _ in range(NEUMANN_SWEEPS):
+                r = rhs - a.T @ x
+                if np.abs(r).max() <= NEUMANN_TOLERANCE * scale:
+                    return x
+                dx, _ = dgetrs(self._kn_lu, self._kn_piv, r)
+                x += dx
+        lu, piv, info = dgetrf(a.T.copy(order="F"), overwrite_a=1)
         if info != 0:
             raise np.linalg.LinAlgError(f"the BEM's Neumann matrix is singular (LAPACK "
                                         f"dgetrf info = {info})")
-        x, info = dgetrs(lu, piv, q @ self.work.gt, overwrite_b=1)
+        self._kn_lu, self._kn_piv = lu, piv
+        x, _ = dgetrs(lu, piv, rhs)
         return x
 
     def rotation_potential(self, xi: np.ndarray, xi_x: np.ndarray) -> np.ndarray:
