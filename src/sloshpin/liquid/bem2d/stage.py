@@ -24,8 +24,8 @@ from .mesh import TankMesh
 
 # the Neumann problem's iterative refinement: residual (max norm) over the right-hand
 # side's, reached within this many sweeps, or the matrix is factorised again
-NEUMANN_TOLERANCE = 1e-14
-NEUMANN_SWEEPS = 4
+NEUMANN_TOLERANCE = 1e-12
+NEUMANN_SWEEPS = 6
 
 
 @numba.njit(cache=True)
@@ -294,8 +294,9 @@ class TankStage:
         The boundary moves little from stage to stage, so the matrix is factorised again
         only when iterative refinement with the last factors does not bring the residual
         to NEUMANN_TOLERANCE of the right-hand side within NEUMANN_SWEEPS sweeps (each a
-        product and a back-substitution, a tenth of an LU): the solution is the direct
-        solve's to round-off either way.
+        product and a back-substitution, a tenth of an LU; a sweep cuts the residual about
+        a hundredfold in a carry): the solution then differs from the direct solve's by
+        about 1e-12 of it, and the runs' results by less (1e-13 in ur5-carry).
         """
         a = self._kn
         np.add(self.work.kt, 1.0 / self.m, out=a)  # K^T in C order: K in Fortran order
