@@ -56,17 +56,41 @@ TINY = 1e-300  # added to r^2 so that log(r^2) stays finite where a node meets t
 
 @numba.njit(cache=True, fastmath=True)
 def pair_geometry(px, pz, dx, dz, r2):  # pragma: no cover - compiled
-    """dx[j, i] = x_j - x_i, dz[j, i] = z_j - z_i and r2 = dx^2 + dz^2 + TINY between the
-    points (M,): the vector from point i to node j, the node index first so that the
-    element loop runs over contiguous points."""
-    m = px.size
+    """For each pair j > i of the points (M,), packed row by row (k = j (j - 1) / 2 + i):
+    dx = x_j - x_i, dz = z_j - z_i and r2 = dx^2 + dz^2, the vector from point i to point
+    j. The pair (i, j) has the same distance and the opposite vector: only half are needed."""
+    k = 0
+    for j in range(px.size):
+        xj = px[j]
+        zj = pz[j]
+        for i in range(j):
+            a = xj - px[i]
+            b = zj - pz[i]
+            dx[k] = a
+            dz[k] = b
+            r2[k] = a * a + b * b
+            k += 1
+
+
+@numba.njit(cache=True, fastmath=True)
+def unpack_pairs(log_p, theta_p, log_r2, theta):  # pragma: no cover - compiled
+    """log_r2[j, i] = ln(r^2) and theta[j, i] = the angle of the vector from point i to
+    point j, (M, M), from the packed pairs j > i: symmetric, and the angle turned by pi
+    the other way; ln(TINY) and 0 on the diagonal (a node seen from its own point)."""
+    m = log_r2.shape[0]
+    k = 0
+    log_tiny = np.log(TINY)
     for j in range(m):
-        for i in range(m):
-            a = px[j] - px[i]
-            b = pz[j] - pz[i]
-            dx[j, i] = a
-            dz[j, i] = b
-            r2[j, i] = a * a + b * b + TINY
+        for i in range(j):
+            lg = log_p[k]
+            th = theta_p[k]
+            log_r2[j, i] = lg
+            log_r2[i, j] = lg
+            theta[j, i] = th
+            theta[i, j] = th - np.pi if th > 0.0 else th + np.pi
+            k += 1
+        log_r2[j, j] = log_tiny
+        theta[j, j] = 0.0
 
 
 @numba.njit(cache=True, fastmath=True)
@@ -139,13 +163,13 @@ def layer_integrals(px, pz, log_r2, theta, slot_point, elem_a, elem_b, gt, kt
 
 
 class LayerWork:
-    """Buffers for :func:`layers` on M points and S slots, reused from stage to stage: the
-    pairs' dx, then dz turned into the angles and r^2 into its logarithm in place (a
-    stage's working set then fits a core's cache better)."""
+    """Buffers for :func:`layers` on M points and S slots, reused from stage to stage."""
 
     def __init__(self, n_points: int, n_slots: int):
         m = n_points
-        self.dx, self.theta, self.log_r2 = np.empty((m, m)), np.empty((m, m)), np.empty((m, m))
+        pairs = m * (m - 1) // 2
+        self.dx, self.dz, self.r2 = np.empty(pairs), np.empty(pairs), np.empty(pairs)
+        self.log_r2, self.theta = np.empty((m, m)), np.empty((m, m))
         self.gt, self.kt = np.empty((n_slots, m)), np.empty((m, m))
 
 
@@ -156,12 +180,14 @@ def layers(topo: Topology, px: np.ndarray, pz: np.ndarray, work: LayerWork | Non
     (``px``, ``pz``) (M,), the slots at their points.
 
     The logarithms and angles go through numpy's vectorised ufuncs (several times faster
-    than scalar calls in compiled loops); the buffers of ``work`` are overwritten.
+    than scalar calls in compiled loops), once per pair of points; the buffers of ``work``
+    are overwritten.
     """
     w = work or LayerWork(topo.n_points, topo.slot_point.size)
-    pair_geometry(px, pz, w.dx, w.theta, w.log_r2)
-    np.log(w.log_r2, out=w.log_r2)
-    np.arctan2(w.theta, w.dx, out=w.theta)
+    pair_geometry(px, pz, w.dx, w.dz, w.r2)
+    np.log(w.r2, out=w.r2)
+    np.arctan2(w.dz, w.dx, out=w.dz)
+    unpack_pairs(w.r2, w.dz, w.log_r2, w.theta)
     layer_integrals(px, pz, w.log_r2, w.theta, topo.slot_point, topo.elem_a, topo.elem_b,
                     w.gt, w.kt)
     return w.gt, w.kt
