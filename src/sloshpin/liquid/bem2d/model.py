@@ -393,9 +393,8 @@ class Bem2dLiquid(LiquidModel):
         # leaves alone (a uniformly moving tank has phi' = 0 exactly, whatever the mesh);
         # on the walls only the rotation's normal velocity (Omega x r).n drives it (eq. 24)
         pz = st.pz
-        wp = self.mesh.topology.slot_point[st.wall_slots]
         wn = st.wall_normals
-        q_wall_rel = om * (pz[wp] * wn[:, 0] - st.px[wp] * wn[:, 1])
+        q_wall_rel = om * (pz[st.wall_points] * wn[:, 0] - st.wall_px_nz)
         phi_rel = phi - ux * self.x - uz * xi
         sol = st.solve(q_wall_rel[None, :], phi_rel[None, :])[0]
         chi = (self._rotation_potential(xi) if om != 0.0 and mu != 0.0
@@ -416,7 +415,7 @@ class Bem2dLiquid(LiquidModel):
                         phi_all, big_l, gpot, q_fs, q_wall, elen)
         if not wrench:
             return PlaneEvaluation(rates=rates)
-        w0, hmat, psi_pts = self._wrench(psi_fs, phi_all, big_l, gpot, kin)
+        w0, hmat, psi_pts = self._wrench(psi_fs, phi_all, big_l, gpot, kin, fields)
         extra = None if not fields else {
             "points": np.column_stack([st.px, pz]), "phi": phi_all, "psi": psi_pts}
         if energy is False:
@@ -450,21 +449,22 @@ class Bem2dLiquid(LiquidModel):
         return float(np.sum(elen / 6.0 * (2 * f[a] * q[a] + f[a] * q[b] + f[b] * q[a]
                                           + 2 * f[b] * q[b])))
 
-    def _wrench(self, psi_fs, phi_all, big_l, gpot, kin):
-        """W0 (3,), H (3, 3) of the in-plane wrench (f_x, f_z, m_y) on the tank, and psi
-        at the points (M, 4) (the pressure problem's solution per load case)."""
+    def _wrench(self, psi_fs, phi_all, big_l, gpot, kin, fields=False):
+        """W0 (3,), H (3, 3) of the in-plane wrench (f_x, f_z, m_y) on the tank, and, with
+        ``fields``, psi at the points (M, 4) (the pressure problem's solution per load
+        case; else None)."""
         st = self._stage
         n1 = self.x.size
         ux, uz = (float(v) for v in kin.velocity)
         om = float(kin.omega)
-        wp = self.mesh.topology.slot_point[st.wall_slots]
+        wp = st.wall_points
         wn = st.wall_normals
         # Neumann data of psi on the walls: (dU/dt + alpha x r).n, dU/dt = a - Omega x U
         qn = np.empty((4, wn.shape[0]))
         qn[0] = -om * (uz * wn[:, 0] - ux * wn[:, 1])
         qn[1] = wn[:, 0]
         qn[2] = wn[:, 1]
-        qn[3] = st.pz[wp] * wn[:, 0] - st.px[wp] * wn[:, 1]
+        qn[3] = st.pz[wp] * wn[:, 0] - st.wall_px_nz
         pd = np.zeros((4, n1))
         pd[0] = psi_fs
         sol = st.solve(qn, pd)
@@ -474,7 +474,7 @@ class Bem2dLiquid(LiquidModel):
                         m.topology.slot_point, st.wall_slots, wn, st.wall_ea, st.wall_eb,
                         m.n_bottom, m.n_wall, st.d_bottom, st.d_frac, ux, uz, om, self.mu,
                         self.liquid.density, self.tank.depth, out)
-        psi_pts = np.vstack([pd.T, sol[:, n1:].T])
+        psi_pts = np.vstack([pd.T, sol[:, n1:].T]) if fields else None
         return out[:, 0].copy(), np.ascontiguousarray(out[:, 1:]), psi_pts
 
     # ------------------------------------------------------------------ protocol

@@ -241,6 +241,8 @@ class TankStage:
         self.compatibility = bool(compatibility)
         self.wall_slots = np.ascontiguousarray(mesh.wall_slots)
         self.wall_normals = np.ascontiguousarray(mesh.wall_normals)
+        self.wall_points = topo.slot_point[mesh.wall_slots]  # the point of each wall slot
+        self.wall_px_nz = self.px[self.wall_points] * self.wall_normals[:, 1]  # fixed: x n_z
         self.surface_slots = np.ascontiguousarray(mesh.surface_slots)
         pos = np.empty(topo.slot_point.size, int)
         pos[mesh.wall_slots] = np.arange(mesh.wall_slots.size)
