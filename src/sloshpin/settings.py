@@ -172,10 +172,10 @@ class Simulation:
         "tolerance * fill)"))
     elements: int | None = key(None, units="-", shown="from the tank", allowed=(
         f"integer 8 to {MAX_ELEMENTS}; free-surface elements N of the BEM (the bottom gets N "
-        "too; each wall the free-surface spacing over the still depth, at least 0.4 N, "
-        "graded finer towards the free surface). The default is chosen from the tank: 40 for "
-        "fill / width >= 0.5, 40 sqrt(0.5 width / fill) for a shallower tank (64 at 0.2; "
-        "README: Accuracy and speed)"))
+        "too; each wall the free-surface spacing over the still depth, at least 0.4 N and "
+        "at most max(0.75, fill / 2 width) N, graded finer towards the free surface). The "
+        "default is chosen from the tank: 40 for fill / width >= 0.5, 40 sqrt(0.5 width / "
+        "fill) for a shallower tank (64 at 0.2; README: Accuracy and speed)"))
     modes: int = key(24, units="-", allowed=(
         "integer 1 to 200; modal3d only: the highest mode index per family (box: modes (m, n) "
         "with m, n up to it; cylinder: the first `modes` radial zeros for each azimuthal order "

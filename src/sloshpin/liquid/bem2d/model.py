@@ -45,6 +45,7 @@ MAX_WALL_ELEMENTS = 4000  # per wall; more would take gigabytes for the BEM matr
 MIN_ASPECT, MAX_ASPECT = 0.01, 100.0
 
 
+WALL_SHARE = 0.75  # walls up to a depth of 1.5 b: at most this many elements per surface one
 BASE_ELEMENTS = 40  # the default N of a tank at least half as deep as it is wide
 
 
@@ -72,8 +73,9 @@ class Discretisation:
         elements: free-surface elements N (>= 8); the nodes are evenly spaced in x. None:
             :func:`default_elements` of the tank (:meth:`resolved`).
         wall_elements: elements on each side wall; None gives the free-surface spacing
-            over the still depth, and at least 0.4 N (a shallow tank's impulsive mass needs
-            them: at h/b = 0.2, N = 40, m_0 is 0.81 % off with 8, 0.42 % with 16). They are
+            over the still depth up to max(0.75, h / 2b) N, and at least 0.4 N (a shallow
+            tank's impulsive mass needs them: at h/b = 0.2, N = 40, m_0 is 0.81 % off with 8,
+            0.42 % with 16). They are
             graded towards the surface (spacing there half the mean). Fewer, graded
             geometrically from the surface, keep the waves (probes within 0.1 % at h/b = 0.5)
             but not the impulsive pressure, which spans the depth (m_0 0.4 % off instead of
@@ -112,7 +114,13 @@ class Discretisation:
         if self.wall_elements is not None:
             return self.wall_elements
         n = self.resolved(tank).elements
-        count = max(math.ceil(0.4 * n), round(ratio * n)) if ratio * n < 1e9 else math.inf
+        # the free-surface spacing over the still depth, but no more than max(0.75, h/2b) N:
+        # deeper than about the width the waves have died out and the impulsive pressure is
+        # smooth (h/b = 1.5 at N = 40: 30 elements instead of 60 keep m_0, S_x and J_O within
+        # 0.13 % of the exact ones), and the grading keeps the element at the surface no
+        # longer than the surface's
+        share = min(ratio, max(WALL_SHARE, 0.5 * ratio))
+        count = max(math.ceil(0.4 * n), round(share * n)) if share * n < 1e9 else math.inf
         if count > MAX_WALL_ELEMENTS:
             raise InputError(
                 f"tank.fill / tank.width = {ratio:.3g} needs {count:.3g} elements on each wall "
