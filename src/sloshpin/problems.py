@@ -62,10 +62,16 @@ class PrescribedProblem:
                  gravity: float):
         self.liquid, self.motion, self.g = liquid, motion, float(gravity)
         self.probes = liquid.probe_operator(probes)
+        self._last = (None, None)  # (t, tank_state(t)): RK4 asks twice at each time
 
     def kinematics(self, t: float) -> tuple[TankKinematics, np.ndarray, np.ndarray]:
-        """(kinematics, classical acceleration (6,) in T, world pose (7,)) at t."""
-        return self.motion.tank_state(t, self.g)
+        """(kinematics, classical acceleration (6,) in T, world pose (7,)) at t (the arrays
+        are shared with the next call at the same t: read them, do not change them)."""
+        if self._last[0] == t:
+            return self._last[1]
+        state = self.motion.tank_state(t, self.g)
+        self._last = (t, state)
+        return state
 
     def rates(self, t: float, y: np.ndarray) -> np.ndarray:
         return _evaluate(t, self.liquid, y, self.kinematics(t)[0]).rates
