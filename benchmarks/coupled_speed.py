@@ -76,7 +76,8 @@ def main():
         t_stage, t_liquid, t_pin, t_lu, m = stage_split(sc)
         other = t_stage - t_liquid
         print(f"{name}: {res.status} over {res.t[-1]:.2f} s, dt = "
-              f"{res.summary['time_step'] * 1e3:.2f} ms, N = {sim.elements}")
+              f"{res.summary['time_step'] * 1e3:.2f} ms, "
+              f"N = {res.summary['elements']['surface']}")
         print(f"  real-time factor:            {res.summary['real_time_factor']:7.2f}")
         print(f"  one coupled stage:           {t_stage * 1e6:7.0f} us "
               f"= {t_stage / t_lu:.1f} LU of {m} x {m}")
