@@ -134,7 +134,7 @@ def _psi_error(elements: int) -> float:
 
     f0 = fields(0.0)
     bottom = np.flatnonzero(np.abs(f0["points"][:, 1]) < 1e-12)
-    assert bottom.size >= elements - 1
+    assert bottom.size >= model.mesh.n_bottom - 1  # the bottom's interior nodes
     dphi, _ = _fd(lambda t: fields(t)["phi"][bottom], h=2e-3)
     _, acc, _ = motion.tank_state(0.0, G)
     psi = f0["psi"][bottom, 0] + f0["psi"][bottom, 1:] @ acc[[0, 2, 4]]

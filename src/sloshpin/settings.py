@@ -171,9 +171,10 @@ class Simulation:
         "0 < tolerance <= 0.1; relative tolerance of the adaptive methods (absolute: "
         "tolerance * fill)"))
     elements: int | None = key(None, units="-", shown="from the tank", allowed=(
-        f"integer 8 to {MAX_ELEMENTS}; free-surface elements N of the BEM (the bottom gets N "
-        "too; each wall the free-surface spacing over the still depth, at least 0.4 N and "
-        "at most max(0.75, fill / 2 width) N, graded finer towards the free surface). The "
+        f"integer 8 to {MAX_ELEMENTS}; free-surface elements N of the BEM (the bottom gets N, "
+        "0.75 N in a tank deeper than 0.4 of its width; each wall the free-surface spacing "
+        "over the still depth, at least 0.4 N and at most max(0.75, fill / 2 width) N, "
+        "graded finer towards the free surface). The "
         "default is chosen from the tank: 40 for fill / width >= 0.5, 40 sqrt(0.5 width / "
         "fill) for a shallower tank (64 at 0.2; README: Accuracy and speed)"))
     modes: int = key(24, units="-", allowed=(

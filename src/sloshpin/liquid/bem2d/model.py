@@ -45,6 +45,7 @@ MAX_WALL_ELEMENTS = 4000  # per wall; more would take gigabytes for the BEM matr
 MIN_ASPECT, MAX_ASPECT = 0.01, 100.0
 
 
+BOTTOM_SHARE = 0.75  # bottom elements per surface one in a tank deeper than 0.4 b
 WALL_SHARE = 0.75  # walls up to a depth of 1.5 b: at most this many elements per surface one
 BASE_ELEMENTS = 40  # the default N of a tank at least half as deep as it is wide
 
@@ -80,7 +81,8 @@ class Discretisation:
             geometrically from the surface, keep the waves (probes within 0.1 % at h/b = 0.5)
             but not the impulsive pressure, which spans the depth (m_0 0.4 % off instead of
             0.14 %): measured, and not done.
-        bottom_elements: elements on the bottom; None gives N.
+        bottom_elements: elements on the bottom; None: :meth:`bottom_count` (N, or 0.75 N
+            in a tank deeper than 0.4 of its width).
         compatibility: correct the free-surface flux so the net boundary flux is zero (eq. 40).
     """
 
@@ -102,6 +104,19 @@ class Discretisation:
         if self.elements is not None:
             return self
         return dataclasses.replace(self, elements=default_elements(tank))
+
+    def bottom_count(self, tank: Tank) -> int:
+        """Elements on the bottom for ``tank``: ``bottom_elements``, or N in a tank at most
+        0.3 times as deep as wide, 0.75 N from 0.4 (linear between): deeper, the bottom's
+        near field matters less (at h/b = 0.45 to 1.5, N = 40: m_0, S_x and J_O within
+        0.15 % of the exact ones; a shallow tank's wave needs them all: at h/b = 0.2, N / 2
+        doubles the wall elevation's error)."""
+        if self.bottom_elements is not None:
+            return self.bottom_elements
+        n = self.resolved(tank).elements
+        ratio = tank.fill / tank.width
+        share = min(1.0, max(BOTTOM_SHARE, 1.0 - (1.0 - BOTTOM_SHARE) * (ratio - 0.3) / 0.1))
+        return max(2, math.ceil(share * n - 1e-9))
 
     def wall_count(self, tank: Tank) -> int:
         """Elements on each side wall for ``tank``; InputError if absurdly many."""
@@ -211,7 +226,7 @@ class Bem2dLiquid(LiquidModel):
         self.x = np.linspace(-0.5 * b, 0.5 * b, n + 1)
         self.surface_x = self.x + 0.5 * b
         nw = disc.wall_count(tank)
-        nb = disc.bottom_elements or n
+        nb = disc.bottom_count(tank)
         self.mesh = TankMesh(self.x, nw, nb)
         self.d_dx = derivative_matrix(self.x)
         self.smoother = smoothing_matrix(self.x.size)
