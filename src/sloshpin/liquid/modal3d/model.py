@@ -70,7 +70,8 @@ class Modal3dLiquid(LiquidModel):
     planar = False
     three_d = True
     # linear modes and RK4: at T_1 / 25 the loads and elevations are within 0.1 % of the
-    # converged step's (README: Accuracy); bem2d's nonlinear surface needs T_1 / 50
+    # converged step's (README: Accuracy); bem2d's mesh needs omega_max dt <= 1 (T_1 / 41 at
+    # 40 elements)
     steps_per_period = 25
 
     def __init__(self, tank: Tank, liquid: Liquid, gravity: float = 9.81, modes: int = 24):
