@@ -251,14 +251,3 @@ class MixedProblem:
         x = lu_solve(self.lu, rhs, check_finite=False)
         nd = self.ds.size
         return x[:nd], x[nd:]
-
-
-def solve_neumann(infl: Influence, q: np.ndarray) -> np.ndarray:
-    """phi at all points for dphi/dn = ``q`` (S,) on the whole boundary, up to a constant.
-
-    The constant is fixed by making the mean of phi zero (a rank-one term removes the
-    constant null space of K). ``q`` should satisfy the compatibility condition.
-    """
-    m = infl.k.shape[0]
-    a = infl.k + np.full((m, m), 1.0 / m)
-    return np.linalg.solve(a, infl.g @ q)

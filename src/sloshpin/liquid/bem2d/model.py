@@ -38,8 +38,6 @@ from .surface import derivative_matrix, mode_shape, smoothing_matrix, trapezoid_
 
 IN_PLANE = np.array([0, 2, 4])  # (f_x, f_z, m_y) / (a_x, a_z, alpha_y) in a 6-vector
 OUT_OF_PLANE = np.array([1, 3, 5])
-_IP_IP = np.ix_(IN_PLANE, IN_PLANE)
-_IP_OOP = np.ix_(IN_PLANE, OUT_OF_PLANE)
 MAX_WALL_ELEMENTS = 4000  # per wall; more would take gigabytes for the BEM matrix
 # still depth over width: outside, the elements' aspect ratios (thousands) wreck the BEM
 MIN_ASPECT, MAX_ASPECT = 0.01, 100.0
@@ -354,16 +352,6 @@ class Bem2dLiquid(LiquidModel):
         return float(self.weights @ xi) * self.tank.depth
 
     # ------------------------------------------------------------------ core
-    def _slot_normals(self, slot_xy, xi_x):
-        """Outward normals at every slot: walls exact, surface from the spline slope."""
-        m = self.mesh
-        nrm = np.zeros_like(slot_xy)
-        nrm[m.wall_slots] = m.wall_normals
-        s = np.sqrt(1.0 + xi_x * xi_x)
-        nrm[m.surface_slots, 0] = -xi_x / s
-        nrm[m.surface_slots, 1] = 1.0 / s
-        return nrm
-
     def _rotation_potential(self, xi):
         """chi at every point: harmonic, dchi/dn = (z, -x).n on the whole boundary, on the
         boundary the stage was last factored at (heights ``xi``).
