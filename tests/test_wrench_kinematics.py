@@ -147,3 +147,27 @@ def test_psi_is_the_time_derivative_of_phi_at_the_bottom():
     # measured: 1.9e-7 (N = 16), 4.5e-8 (N = 32), 1.5e-8 (N = 64; the differences' noise)
     assert coarse < 5e-7 and fine < 1e-7, (coarse, fine)
     assert coarse / fine > 3.0, (coarse, fine)            # second order: measured 4.3x
+
+
+def test_out_of_plane_rows_are_the_carried_sections_rigid_wrench():
+    """Across its plane a bem2d liquid is its section carried as a rigid body: the rows and
+    columns of (W0, H) that involve (v_y, omega_x, omega_z) must be the rigid body's,
+    W = -(I6 a_s + v x* (I6 v)) + I6 (g, 0) with a_s = a - (omega x v_O, 0), computed here
+    with Pinocchio's spatial algebra (pin.Motion.cross on a pin.Force) from the section's
+    inertia; the in-plane block is the BEM's own."""
+    tank = sloshpin.Tank(width=0.8, height=1.0, depth=0.6, fill=0.4)
+    liq = Bem2dLiquid(tank, sloshpin.Liquid(damping=0.05), G, Discretisation(elements=24))
+    xi = 0.4 + 0.03 * np.cos(np.pi * (liq.x / 0.8 + 0.5))
+    y = np.concatenate([xi, 0.02 * np.sin(3.0 * liq.x)])
+    kin = TankKinematics(np.array([0.2, -0.3, 0.05]), np.array([0.4, 0.3, -0.5]),
+                         np.array([0.3, -0.2, -9.79]))
+    ev = liq.evaluate(y, kin, wrench=True)
+    i6 = liq.section_inertia(xi)
+    v = np.concatenate([kin.velocity, kin.omega])
+    bias = np.concatenate([np.cross(kin.omega, kin.velocity) + kin.gravity, np.zeros(3)])
+    w0 = i6 @ bias - pin.Motion(v).cross(pin.Force(i6 @ v)).vector
+    oop, ip = [1, 3, 5], [0, 2, 4]
+    np.testing.assert_allclose(ev.w0[oop], w0[oop], rtol=0, atol=1e-9 * np.abs(w0).max())
+    np.testing.assert_allclose(ev.h[oop], -i6[oop], rtol=0, atol=1e-12 * np.abs(i6).max())
+    np.testing.assert_allclose(ev.h[np.ix_(ip, oop)], -i6[np.ix_(ip, oop)], rtol=0,
+                               atol=1e-12 * np.abs(i6).max())
