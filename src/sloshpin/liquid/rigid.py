@@ -13,6 +13,7 @@ spatial acceleration of T. So H = -I6 and W0 = I6 (omega x v_O + g, 0) - v x* (I
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from ..errors import InputError
@@ -44,23 +45,35 @@ def spatial_inertia(mass: float, com: np.ndarray, inertia_com: np.ndarray) -> np
     return out
 
 
-def cross_force(v: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """v x* f for a spatial velocity v and a spatial force f, shape (6,)."""
-    return np.concatenate([cross3(v[3:], f[:3]),
-                           cross3(v[:3], f[:3]) + cross3(v[3:], f[3:])])
-
-
 def rigid_wrench(i6: np.ndarray, kin: TankKinematics) -> tuple[np.ndarray, np.ndarray]:
     """(W0, H) of a rigid body of spatial inertia ``i6`` carried by the tank."""
-    v = kin.spatial_velocity
-    return i6 @ frame_bias(kin) - cross_force(v, i6 @ v), -i6
+    return rigid_wrench_arrays(np.asarray(i6, float), np.asarray(kin.velocity, float),
+                               np.asarray(kin.omega, float), np.asarray(kin.gravity, float))
 
 
-def frame_bias(kin: TankKinematics) -> np.ndarray:
-    """(omega x v_O + g, 0), shape (6,): what a_s - (g, 0) lacks of the classical a."""
-    out = np.zeros(6)
-    out[:3] = cross3(kin.omega, kin.velocity) + kin.gravity
-    return out
+@numba.njit(cache=True, fastmath=True)
+def _cross(a, b):  # pragma: no cover - compiled
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
+@numba.njit(cache=True, fastmath=True)
+def rigid_wrench_arrays(i6, velocity, omega, gravity):  # pragma: no cover - compiled
+    """(W0 (6,), H (6, 6)) of a rigid body of spatial inertia ``i6`` carried by a frame of
+    ``velocity`` and ``omega`` (3,) in ``gravity`` (3,), all in the frame's axes:
+    W0 = I6 (omega x v_O + g, 0) - v x* (I6 v), H = -I6 (the module's docstring); compiled,
+    as the 2D liquids call it at every stage."""
+    v = np.empty(6)
+    v[:3] = velocity
+    v[3:] = omega
+    bias = np.zeros(6)
+    bias[:3] = _cross(omega, velocity) + gravity
+    iv = i6 @ v
+    # v x* f = (omega x f_lin, v_O x f_lin + omega x f_ang)
+    w0 = i6 @ bias
+    w0[:3] -= _cross(omega, iv[:3])
+    w0[3:] -= _cross(velocity, iv[:3]) + _cross(omega, iv[3:])
+    return w0, -i6
 
 
 def box_inertia(tank: Tank, liquid: Liquid) -> np.ndarray:

@@ -33,7 +33,7 @@ from ...settings import MAX_ELEMENTS, Initial
 from ..base import Evaluation, LiquidModel, Report, TankKinematics
 from .mesh import TankMesh
 from .section import carried_wrench, section_inertia
-from .stage import TankStage, _pressure_loads, _rates
+from .stage import TankStage, _mixed_matrix, _pressure_loads, _rates
 from .surface import derivative_matrix, mode_shape, smoothing_matrix, trapezoid_weights
 
 IN_PLANE = np.array([0, 2, 4])  # (f_x, f_z, m_y) / (a_x, a_z, alpha_y) in a 6-vector
@@ -335,10 +335,11 @@ class Bem2dLiquid(LiquidModel):
     def system_matrix(self, state: np.ndarray) -> np.ndarray:
         """The dense BEM matrix (M, M) that a stage at ``state`` factorises (a copy): the
         unit of cost that benchmarks/speed.py counts in (one LU of it)."""
-        self._stage.factor(self.split(state)[0])
-        gt, kt = self._stage.work.gt, self._stage.work.kt
-        m = self.mesh
-        return np.hstack([-gt[m.surface_slots].T, kt[m.free_points].T])
+        st = self._stage
+        st.factor(self.split(state)[0])
+        at = np.empty((st.m, st.m))
+        _mixed_matrix(st.work.gt, st.work.kt, st.surface_slots, st.n1, at)
+        return at.T.copy()  # at is the matrix transposed (its LU's Fortran order)
 
     def smooth(self, y: np.ndarray) -> np.ndarray:
         """Apply the paper's smoothing to xi and Phi, keeping the volume."""

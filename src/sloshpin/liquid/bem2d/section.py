@@ -12,6 +12,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from ..rigid import rigid_wrench_arrays
+
 
 @numba.njit(cache=True, fastmath=True)
 def section_inertia(xi, x, mom_x, mom_xx, weights, rho_e, depth):  # pragma: no cover
@@ -63,36 +65,20 @@ def section_inertia(xi, x, mom_x, mom_xx, weights, rho_e, depth):  # pragma: no 
 
 
 @numba.njit(cache=True, fastmath=True)
-def _cross(a, b):  # pragma: no cover - compiled
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
-
-
-@numba.njit(cache=True, fastmath=True)
 def carried_wrench(i6, velocity, omega, gravity, w0_plane, h_plane, extra
                    ):  # pragma: no cover - compiled
-    """(W0 (6,), H (6, 6)): the rigid section's wrench, its in-plane rows replaced by the
-    BEM's own response ``w0_plane`` (3,) + ``h_plane`` (3, 3) (a_x, a_z, alpha_y), given
-    for the planar frame's acceleration a' = a - ``extra`` (3,), plus the rigid coupling to
-    the out-of-plane accelerations and gravity's out-of-plane part."""
-    v = np.empty(6)
-    v[:3] = velocity
-    v[3:] = omega
-    bias = np.zeros(6)
-    bias[:3] = _cross(omega, velocity) + gravity
-    iv = i6 @ v
-    # v x* f = (omega x f_lin, v_O x f_lin + omega x f_ang)
-    w0 = i6 @ bias
-    w0[:3] -= _cross(omega, iv[:3])
-    w0[3:] -= _cross(velocity, iv[:3]) + _cross(omega, iv[3:])
-    h6 = -i6
+    """(W0 (6,), H (6, 6)): the rigid section's wrench (:func:`~sloshpin.liquid.rigid.
+    rigid_wrench_arrays`), its in-plane rows replaced by the BEM's own response
+    ``w0_plane`` (3,) + ``h_plane`` (3, 3) (a_x, a_z, alpha_y), given for the planar frame's
+    acceleration a' = a - ``extra`` (3,), plus the rigid coupling to the out-of-plane
+    accelerations and gravity's out-of-plane part."""
+    w0, h6 = rigid_wrench_arrays(i6, velocity, omega, gravity)
+    bias_y = omega[2] * velocity[0] - omega[0] * velocity[2] + gravity[1]  # (omega x v + g)_y
     ip = (0, 2, 4)
-    oop = (1, 3, 5)
     hx = h_plane @ extra
     for r in range(3):
-        s = w0_plane[r] - hx[r]
+        # the out-of-plane bias is (bias_y, 0, 0) in (1, 3, 5)
+        w0[ip[r]] = w0_plane[r] - hx[r] + i6[ip[r], 1] * bias_y
         for c in range(3):
-            s += i6[ip[r], oop[c]] * bias[oop[c]]
             h6[ip[r], ip[c]] = h_plane[r, c]
-        w0[ip[r]] = s
     return w0, h6
